@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.25)
+project(gearopt VERSION 0.1.0 LANGUAGES CXX)
+
+# gearopt: micro-geometry optimisation of spur gears for low static transmission error.
+# Layout: one folder per pipeline stage, mirrored in include/gearopt/, src/ and tests/:
+#   geometry -> fem -> contact -> optimize -> reliability, dynamics; io/ for files; app/ for the CLI.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GEAROPT_BUILD_TESTS "Build the Catch2 tests" ON)
+option(GEAROPT_BUILD_BENCHMARKS "Build the benchmarks (always Release flags)" ON)
+option(GEAROPT_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+
+# ---- dependencies: Debian 12 packages only (scripts/install-deps.sh) ----
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_package(Pagmo QUIET)   # optional: benchmark peers only
+
+add_library(gearopt_warnings INTERFACE)
+target_compile_options(gearopt_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(GEAROPT_WARNINGS_AS_ERRORS)
+  target_compile_options(gearopt_warnings INTERFACE -Werror)
+endif()
+
+# ---- the library: all numerical code and file I/O, no CLI ----
+file(GLOB_RECURSE GEAROPT_LIB_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/geometry/*.cpp ${PROJECT_SOURCE_DIR}/src/fem/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/contact/*.cpp ${PROJECT_SOURCE_DIR}/src/optimize/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/reliability/*.cpp ${PROJECT_SOURCE_DIR}/src/dynamics/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${PROJECT_SOURCE_DIR}/src/common/*.cpp)
+add_library(gearopt_lib STATIC ${GEAROPT_LIB_SOURCES})
+target_include_directories(gearopt_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
+                           PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(gearopt_lib
+  PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+  PRIVATE gearopt_warnings PkgConfig::NLOPT_CXX PkgConfig::FFTW3 ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+target_compile_definitions(gearopt_lib PUBLIC GEAROPT_VERSION="${PROJECT_VERSION}")
+if(Pagmo_FOUND)
+  target_link_libraries(gearopt_lib PRIVATE Pagmo::pagmo)
+  target_compile_definitions(gearopt_lib PUBLIC GEAROPT_HAVE_PAGMO=1)
+endif()
+
+# ---- the executable: CLI11, one file per subcommand ----
+file(GLOB GEAROPT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/app/*.cpp)
+add_executable(gearopt ${GEAROPT_APP_SOURCES})
+target_link_libraries(gearopt PRIVATE gearopt_lib CLI11::CLI11 gearopt_warnings)
+
+# ---- tests: one Catch2 executable per stage; Catch2 tags become CTest labels ----
+if(GEAROPT_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2.13 REQUIRED)
+  include(ParseAndAddCatchTests)
+  set(PARSE_CATCH_TESTS_ADD_TARGET_IN_TEST_NAME ON)
+  set(PARSE_CATCH_TESTS_ADD_TO_CONFIGURE_DEPENDS ON)
+  add_library(gearopt_catch_main OBJECT tests/catch_main.cpp)
+  target_link_libraries(gearopt_catch_main PUBLIC Catch2::Catch2)
+  foreach(stage geometry fem contact optimize reliability dynamics io app)
+    file(GLOB stage_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${stage}/*.cpp)
+    if(stage_tests)
+      add_executable(test_${stage} ${stage_tests} $<TARGET_OBJECTS:gearopt_catch_main>)
+      target_link_libraries(test_${stage} PRIVATE gearopt_lib Catch2::Catch2 gearopt_warnings)
+      target_include_directories(test_${stage} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+      target_compile_definitions(test_${stage} PRIVATE
+        GEAROPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GEAROPT_BINARY="$<TARGET_FILE:gearopt>")
+      add_dependencies(test_${stage} gearopt)
+      ParseAndAddCatchTests(test_${stage})
+    endif()
+  endforeach()
+endif()
+
+# ---- benchmarks: built with Release optimisation, never run by CI ----
+if(GEAROPT_BUILD_BENCHMARKS)
+  file(GLOB GEAROPT_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp)
+  foreach(src ${GEAROPT_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE gearopt_lib gearopt_warnings)
+    target_compile_options(${name} PRIVATE -O3)
+  endforeach()
+endif()

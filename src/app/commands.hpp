@@ -1,0 +1,24 @@
+// Registration of the subcommands. Each src/app/cmd_NAME.cpp defines register_NAME, which adds its
+// options to the app and returns the function that runs it. The CLI is the only code that sees argv.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <vector>
+
+namespace gearopt::app {
+
+struct Command {
+    CLI::App* sub;
+    std::function<int()> run;
+};
+using CommandList = std::vector<Command>;
+
+Command register_geometry(CLI::App& app);
+
+inline void register_all(CLI::App& app, CommandList& list) {
+    list.push_back(register_geometry(app));
+}
+
+}  // namespace gearopt::app

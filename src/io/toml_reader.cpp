@@ -1,0 +1,144 @@
+// Strict TOML table reader (see the header).
+#include <gearopt/io/toml_reader.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace gearopt::io {
+
+TableReader::TableReader(std::string file, const toml::table& table, std::string path)
+    : file_(std::move(file)), table_(&table), path_(std::move(path)) {}
+
+bool TableReader::has(const std::string& key) const { return table_->contains(key); }
+
+const toml::node* TableReader::get(const std::string& key, bool required) {
+    const toml::node* node = table_->get(key);
+    if (!node) {
+        if (required) throw InputError(file_ + ": " + key_path(key) + " is missing (required key)");
+        return nullptr;
+    }
+    used_.insert(key);
+    return node;
+}
+
+namespace {
+std::string describe(const toml::node& node) {
+    std::ostringstream s;
+    if (node.is_string()) s << '"' << node.as_string()->get() << '"';
+    else if (node.is_table()) s << "(a table)";
+    else if (node.is_array()) s << "(an array)";
+    else node.visit([&](auto&& v) { s << v; });
+    return s.str();
+}
+}  // namespace
+
+std::optional<double> TableReader::optional_number(const std::string& key, const std::function<bool(double)>& ok,
+                                                   const std::string& rule) {
+    const toml::node* node = get(key, false);
+    if (!node) return std::nullopt;
+    double v;
+    if (auto f = node->as_floating_point()) v = f->get();
+    else if (auto i = node->as_integer()) v = static_cast<double>(i->get());
+    else throw input_error(file_, key_path(key), describe(*node), "the rule: must be a number");
+    if (!std::isfinite(v)) throw input_error(file_, key_path(key), v, "the rule: must be finite");
+    if (ok && !ok(v)) throw input_error(file_, key_path(key), v, "the rule: " + rule);
+    return v;
+}
+
+double TableReader::number(const std::string& key, const std::function<bool(double)>& ok, const std::string& rule) {
+    get(key, true);
+    return *optional_number(key, ok, rule);
+}
+
+double TableReader::number_or(const std::string& key, double fallback, const std::function<bool(double)>& ok,
+                              const std::string& rule) {
+    auto v = optional_number(key, ok, rule);
+    return v ? *v : fallback;
+}
+
+long long TableReader::integer_or(const std::string& key, long long fallback,
+                                  const std::function<bool(long long)>& ok, const std::string& rule) {
+    const toml::node* node = get(key, false);
+    if (!node) return fallback;
+    auto i = node->as_integer();
+    if (!i) throw input_error(file_, key_path(key), describe(*node), "the rule: must be an integer");
+    if (ok && !ok(i->get())) throw input_error(file_, key_path(key), i->get(), "the rule: " + rule);
+    return i->get();
+}
+
+long long TableReader::integer(const std::string& key, const std::function<bool(long long)>& ok,
+                               const std::string& rule) {
+    get(key, true);
+    return integer_or(key, 0, ok, rule);
+}
+
+std::string TableReader::string_or(const std::string& key, const std::string& fallback,
+                                   const std::vector<std::string>& choices) {
+    const toml::node* node = get(key, false);
+    if (!node) return fallback;
+    auto s = node->as_string();
+    if (!s) throw input_error(file_, key_path(key), describe(*node), "the rule: must be a string");
+    std::string v = s->get();
+    if (!choices.empty()) {
+        bool found = false;
+        std::string list;
+        for (const auto& c : choices) {
+            found = found || c == v;
+            list += (list.empty() ? "" : " | ") + ("\"" + c + "\"");
+        }
+        if (!found) throw input_error(file_, key_path(key), "\"" + v + "\"", "the rule: must be one of " + list);
+    }
+    return v;
+}
+
+std::string TableReader::string(const std::string& key, const std::vector<std::string>& choices) {
+    get(key, true);
+    return string_or(key, "", choices);
+}
+
+bool TableReader::boolean_or(const std::string& key, bool fallback) {
+    const toml::node* node = get(key, false);
+    if (!node) return fallback;
+    auto b = node->as_boolean();
+    if (!b) throw input_error(file_, key_path(key), describe(*node), "the rule: must be true or false");
+    return b->get();
+}
+
+TableReader TableReader::table(const std::string& key) {
+    const toml::node* node = get(key, true);
+    auto t = node->as_table();
+    if (!t) throw input_error(file_, key_path(key), describe(*node), "the rule: must be a table [" + key_path(key) + "]");
+    return TableReader(file_, *t, key_path(key));
+}
+
+std::optional<TableReader> TableReader::optional_table(const std::string& key) {
+    if (!has(key)) return std::nullopt;
+    return table(key);
+}
+
+void TableReader::finish() const {
+    for (const auto& [k, v] : *table_) {
+        std::string key(k.str());
+        if (!used_.count(key)) {
+            throw input_error(file_, key_path(key), describe(v),
+                              "the rule: unknown key (not part of the " +
+                                  (path_.empty() ? std::string("top level") : "[" + path_ + "] table") +
+                                  "; check the spelling)");
+        }
+    }
+}
+
+toml::table parse_toml_file(const std::string& path) {
+    if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+    try {
+        return toml::parse_file(path);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream s;
+        s << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
+          << e.description();
+        throw InputError(s.str());
+    }
+}
+
+}  // namespace gearopt::io
