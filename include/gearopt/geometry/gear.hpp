@@ -1,0 +1,131 @@
+// Rack-generated spur gear geometry: involute flank, trochoidal fillet, pair kinematics.
+//
+// Formulas: reference.md §1 (after ISO 21771 / Litvin): involute polar half-angle
+// θ(R) = s/(2r) + inv α − inv α_R; trochoidal fillet as the envelope of the hob's tip round;
+// operating pressure angle from the centre distance; path of contact A–E along the line of action.
+// Conventions: mm and rad; the tooth centre line is the +y axis; the "right" flank has x > 0.
+// Roll angle ξ at radius R is ξ = sqrt((R/r_b)² − 1) = tan α_R (dimensionless, i.e. radians of roll).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gearopt {
+
+/// One gear as the user gives it (the paper's Table 2 row, or an ISO-style rack description).
+struct GearInput {
+    std::string name;               ///< "pinion" or "gear" (used in messages)
+    int teeth = 0;
+    double module_mm = 0;
+    double pressure_angle_deg = 0;  ///< of the generating rack
+    double profile_shift_mm = 0;    ///< addendum modification x·m (rack moved away from the centre)
+    double hob_addendum_mm = 0;     ///< tool addendum h_a0 (cuts the dedendum); from the root diameter
+    double hob_tip_radius_mm = 0;   ///< tool tip round ρ
+    double outer_diameter_mm = 0;   ///< tip diameter d_a
+    double inner_diameter_mm = 0;   ///< bore diameter (FE model boundary)
+    double face_width_mm = 0;
+    double youngs_modulus_MPa = 0;
+    double poisson_ratio = 0;
+    double inertia_kgm2 = 0;
+    std::optional<double> mass_kg;
+    // Stated values that the geometry checks (warnings when they disagree):
+    std::optional<double> stated_thickness_mm;    ///< tooth thickness on the reference circle
+    std::optional<double> stated_base_radius_mm;
+    std::optional<double> stated_pitch_radius_mm;
+};
+
+/// Derived geometry of one gear.
+struct GearGeometry {
+    std::string name;
+    int z = 0;
+    double m = 0, alpha = 0;          ///< module [mm], rack pressure angle [rad]
+    double x = 0;                     ///< profile shift coefficient
+    double r = 0, rb = 0, ra = 0, rf = 0;  ///< reference, base, tip, root radii [mm]
+    double r_inner = 0;               ///< bore radius [mm]
+    double s = 0;                     ///< tooth thickness on the reference circle [mm]
+    double h_a0 = 0, rho = 0;         ///< hob addendum and tip radius [mm]
+    double r_form = 0;                ///< form circle: involute–fillet junction [mm]
+    double tip_thickness = 0;         ///< [mm]
+    bool undercut = false;
+    double face_width = 0, E = 0, nu = 0, inertia = 0;
+    double gamma_form = 0;            ///< fillet parameter at the junction (α unless undercut)
+
+    /// Polar half-angle of the involute at radius R (rad from the tooth centre line). R ≥ r_b.
+    double involute_half_angle(double R) const;
+    /// Point of the right-hand trochoidal fillet for γ ∈ [γ_form, π/2] (tooth frame, mm).
+    Eigen::Vector2d fillet_point(double gamma) const;
+    /// Point of the right-hand involute at radius R (tooth frame, mm).
+    Eigen::Vector2d involute_point(double R) const;
+    /// Roll angle at radius R (R ≥ r_b).
+    double roll_angle(double R) const;
+    /// Radius at roll angle ξ.
+    double radius_at_roll(double xi) const;
+    /// Tooth thickness (chordal arc length) at radius R on the involute.
+    double thickness_at(double R) const { return 2.0 * R * involute_half_angle(R); }
+    /// Angular pitch 2π/z.
+    double angular_pitch() const;
+};
+
+/// A gear pair as given: both gears and the operating data.
+struct PairInput {
+    GearInput pinion, gear;
+    double centre_distance_mm = 0;
+    double torque_Nmm = 0;                         ///< pinion torque T_g1
+    double damping_ratio = 0.01;
+    std::optional<double> stated_backlash_mm;        ///< circumferential, checked
+    std::optional<double> stated_backlash_loa_mm;    ///< 2b on the line of action, checked
+    std::optional<double> backside_phase_rad;        ///< overrides eq. 9's phase from the geometry
+    std::optional<double> stated_transmission_ratio;
+    std::optional<double> stated_contact_ratio;
+};
+
+/// Roll angles of one gear at the start of active profile, the operating pitch point and the tip.
+struct RollAngles {
+    double sap = 0, pitch = 0, tip = 0;  ///< ξ (dimensionless, radians of roll)
+};
+
+/// Geometry of the pair in mesh.
+struct PairGeometry {
+    GearGeometry pinion, gear;
+    double a_w = 0;            ///< centre distance [mm]
+    double alpha_w = 0;        ///< operating pressure angle [rad]
+    double p_b = 0;            ///< base pitch [mm]
+    double contact_ratio = 0;  ///< ε_α
+    double T1T2 = 0;           ///< length of the line of action between the tangency points [mm]
+    double g_a1 = 0, g_a2 = 0; ///< tip roll lengths [mm]
+    /// Pinion roll lengths from T1 of the path points A (SAP pinion), B, C (pitch), D, E (tip pinion) [mm].
+    double A = 0, B = 0, C = 0, D = 0, E = 0;
+    double r_w1 = 0, r_w2 = 0;             ///< operating pitch radii
+    double r_sap1 = 0, r_sap2 = 0;         ///< start of active profile radii
+    RollAngles roll1, roll2;               ///< pinion, gear
+    double backlash_circumferential = 0;   ///< on the operating pitch circle [mm]
+    double backlash_loa = 0;               ///< on the line of action, 2b [mm]
+    double space_width_w1 = 0;             ///< pinion tooth space at the operating pitch circle s_ts1 [mm]
+    double backside_phase = 0;             ///< eq. 9: s_ts1 / d_g1 (d_g1 the base diameter) [rad]
+    double tip_clearance1 = 0, tip_clearance2 = 0;  ///< a_w − r_a1 − r_f2, a_w − r_a2 − r_f1 [mm]
+    double transmission_ratio = 0;         ///< z1/z2
+    bool fillet_interference1 = false, fillet_interference2 = false;
+    std::vector<std::string> warnings;     ///< disagreements with stated values, thin tips, ...
+};
+
+/// Derives one gear's geometry; throws InputError for impossible data (pointed tip, tool too wide, ...).
+GearGeometry make_gear_geometry(const GearInput& in, const std::string& where,
+                                std::vector<std::string>* warnings = nullptr);
+
+/// Derives the pair geometry; throws InputError for a pair that cannot mesh (tip–root interference,
+/// centre distance below the zero-backlash one, ...). Warnings go into `warnings`.
+PairGeometry make_pair_geometry(const PairInput& in, const std::string& where);
+
+/// Refuses a pair that the contact analysis cannot handle (contact ratio < 1, fillet interference,
+/// undercut): throws InputError naming the figure.
+void require_analysable(const PairGeometry& g, const std::string& where);
+
+/// inv t = tan t − t.
+double involute_function(double t);
+/// Inverse of the involute function (Newton), for 0 ≤ v < inv(π/2 − ε).
+double inverse_involute(double v);
+
+}  // namespace gearopt

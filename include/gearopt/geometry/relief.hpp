@@ -1,0 +1,61 @@
+// Profile modifications (tip and root relief) as deviations normal to the involute, functions of the
+// roll angle ξ (paper §3, Fig. 2; reference.md §1):
+//   tip:  e(ξ) = C_t · u^p,  u = (ξ − ξ_ts)/(ξ_tip − ξ_ts)  for ξ > ξ_ts,
+//   root: e(ξ) = C_r · u^p,  u = (ξ_rs − ξ)/(ξ_rs − ξ_re)   for ξ < ξ_rs,
+// p = 1 (linear) or 2 (parabolic), ξ_re the roll angle of the start of active profile. Between ξ_rs and
+// ξ_ts the involute is unmodified. Beyond the ends (above the tip — never reached — or below the start of
+// active profile, reachable only by contact outside the theoretical path) the same law continues: a
+// profile grinder keeps its path, and a step back to zero would be excess material.
+#pragma once
+
+#include <gearopt/geometry/gear.hpp>
+
+#include <string>
+
+namespace gearopt {
+
+enum class ReliefShape { linear, parabolic };
+
+const char* to_string(ReliefShape s);
+
+/// Relief of one gear's flank; roll angles dimensionless (radians of roll), magnitudes in µm.
+struct FlankRelief {
+    double tip_start_roll = 0;   ///< ξ_ts
+    double tip_mag_um = 0;       ///< C_t at the tip
+    double root_start_roll = 0;  ///< ξ_rs
+    double root_mag_um = 0;      ///< C_r at ξ_re
+};
+
+/// The full design: relief type and both gears' flanks.
+struct ReliefDesign {
+    ReliefShape shape = ReliefShape::linear;
+    FlankRelief pinion, gear;
+};
+
+/// A design with no relief, its start angles at the operating pitch point.
+ReliefDesign no_relief(const PairGeometry& g);
+
+/// Deviation [µm] of the flank at roll angle ξ (material removed, ≥ 0).
+/// `root_end_roll` = ξ_re (start of active profile), `tip_roll` = ξ at the tip.
+double relief_um(const FlankRelief& f, ReliefShape shape, double xi, double root_end_roll, double tip_roll);
+
+/// Same, bound to the pair's roll angles: gear 0 = pinion, 1 = gear.
+double relief_um(const ReliefDesign& d, const PairGeometry& g, int gear_index, double xi);
+
+/// Checks the design against the allowed ranges (paper Table 1): tip start in [ξ_pitch, ξ_tip],
+/// root start in [ξ_sap, ξ_pitch], magnitudes ≥ 0. Throws InputError naming `where`, the key, the
+/// value and the allowed range.
+void validate_relief(const ReliefDesign& d, const PairGeometry& g, const std::string& where);
+
+/// One row of the K-chart (deviation against roll angle).
+struct KChartPoint {
+    int gear_index;        ///< 0 pinion, 1 gear
+    double roll_deg;       ///< ξ in degrees
+    double diameter_mm;
+    double relief_um;
+};
+
+/// K-chart samples of both gears from the start of active profile to the tip, `n` points each.
+std::vector<KChartPoint> kchart(const ReliefDesign& d, const PairGeometry& g, int n = 201);
+
+}  // namespace gearopt

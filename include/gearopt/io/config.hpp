@@ -1,0 +1,52 @@
+// Case configuration (TOML). One file describes a gear pair ([pair], [pinion], [gear]), an optional
+// relief design ([relief]) and the settings of the stages that read it. Every key carries its unit in its
+// name; unknown keys and missing required keys are errors naming the file, the key, the value and the
+// rule (InputError → exit code 2).
+#pragma once
+
+#include <gearopt/geometry/gear.hpp>
+#include <gearopt/geometry/relief.hpp>
+#include <gearopt/io/toml_reader.hpp>
+
+#include <optional>
+#include <string>
+
+namespace gearopt::io {
+
+/// Relief as written in a file: roll angles in degrees. Converted once the geometry is known.
+struct ReliefInput {
+    ReliefShape shape = ReliefShape::linear;
+    FlankRelief pinion, gear;  ///< roll angles already converted from degrees to radians of roll
+    bool given = false;
+};
+
+/// Everything a case file holds.
+struct CaseConfig {
+    std::string path;
+    std::string title;
+    PairInput pair;
+    ReliefInput relief;
+    toml::table document;  ///< the parsed file, for stage sections read by later stages
+};
+
+/// A loaded case: configuration, derived geometry and the validated relief design.
+struct Case {
+    CaseConfig config;
+    PairGeometry geometry;
+    ReliefDesign relief;
+};
+
+/// Reads and validates a case file. Throws InputError on any problem; nothing is written.
+Case load_case(const std::string& path);
+
+/// Reads a [relief] table (type, [relief.pinion], [relief.gear]).
+ReliefInput read_relief(TableReader& relief_table);
+
+/// Reads a relief design from FILE: a TOML file with a [relief] table, or a result.json of
+/// `gearopt optimize` (its "relief" object). Validated against `geometry`.
+ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry);
+
+/// Top-level sections a case file may hold (others are errors).
+const std::vector<std::string>& known_sections();
+
+}  // namespace gearopt::io

@@ -1,0 +1,110 @@
+// The generic optimisation problem and its exact-evaluation bookkeeping (pagmo2-style split: a Problem
+// knows its box and its objective; algorithms in this folder work on any Problem).
+//
+// - Problem: dimension, finite box bounds, a thread-safe const evaluate(x) to MINIMISE. An exact
+//   evaluation may fail (e.g. the contact solver does not converge): it returns std::nullopt, a
+//   non-finite value or throws gearopt::NumericalError. All three are recorded as a failure
+//   (Evaluation::ok = false, value = +inf so it ranks last); no NaN ever leaves this layer.
+// - EvaluationRecorder: wraps a Problem for one run; after every exact evaluation it appends the
+//   best-so-far exact value and the wall time since the run started (all optimizer and surrogate
+//   overhead included), for error-vs-evaluations and error-vs-time plots.
+// - Batch evaluation on a pool of std::threads: workers pull indices from an atomic counter and write
+//   results by index, so results (and the trace order) do not depend on the thread count.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace gearopt::opt {
+
+/// Finite box, problem units. lower.size() == upper.size() == dimension, lower < upper.
+struct Bounds {
+    std::vector<double> lower;
+    std::vector<double> upper;
+};
+
+class Problem {
+public:
+    virtual ~Problem() = default;
+    [[nodiscard]] virtual std::size_t dimension() const = 0;
+    [[nodiscard]] virtual Bounds bounds() const = 0;
+    /// Exact objective at x (#dimension, problem units), to be minimised. Must be thread-safe.
+    /// std::nullopt (or a non-finite value, or a NumericalError) = the evaluation failed.
+    [[nodiscard]] virtual std::optional<double> evaluate(std::span<const double> x) const = 0;
+    [[nodiscard]] virtual std::string name() const { return "problem"; }
+};
+
+/// Throws InputError unless the bounds are finite, ordered and of size dimension() >= 1.
+void validate_problem(const Problem& problem);
+
+/// One exact evaluation. Failure: ok = false and value = +inf (ranks last, never NaN).
+struct Evaluation {
+    double value = 0.0;
+    bool ok = false;
+    [[nodiscard]] static Evaluation failure();
+};
+
+/// Strict order used by every algorithm here: a success beats a failure, then smaller value.
+[[nodiscard]] bool better(const Evaluation& a, const Evaluation& b);
+
+/// One row per exact evaluation, in evaluation-index order.
+struct TraceEntry {
+    std::size_t evaluation = 0;  ///< 1-based count of exact evaluations so far
+    double value = 0.0;          ///< this evaluation (+inf if it failed)
+    bool ok = false;
+    double best_so_far = 0.0;    ///< best exact value so far; +inf until the first success
+    double seconds = 0.0;        ///< wall time since the recorder was created [s]
+};
+
+/// 0 -> std::thread::hardware_concurrency() (at least 1).
+[[nodiscard]] unsigned resolve_threads(unsigned threads);
+
+class EvaluationRecorder {
+public:
+    /// The run clock starts here. `problem` must outlive the recorder.
+    explicit EvaluationRecorder(const Problem& problem);
+
+    [[nodiscard]] const Problem& problem() const { return problem_; }
+
+    /// One exact evaluation (calling thread), recorded.
+    Evaluation evaluate(std::span<const double> x);
+
+    /// Exact evaluation of a batch (#points x dimension) on `threads` worker threads (0 = hardware).
+    /// Results by index; recorded in index order. Each entry's time is its completion time, made
+    /// monotone along the index order (an entry is "known" only once all earlier ones are).
+    /// Exceptions other than NumericalError are rethrown (the lowest index first) after all joined.
+    std::vector<Evaluation> evaluate_batch(const std::vector<std::vector<double>>& points, unsigned threads);
+
+    [[nodiscard]] const std::vector<TraceEntry>& trace() const { return trace_; }
+    [[nodiscard]] std::size_t evaluations() const { return trace_.size(); }
+    [[nodiscard]] std::size_t failures() const { return failures_; }
+    [[nodiscard]] bool has_best() const { return !best_x_.empty(); }
+    [[nodiscard]] double best_value() const { return best_value_; }             ///< +inf if none
+    [[nodiscard]] const std::vector<double>& best_x() const { return best_x_; }  ///< empty if none
+    [[nodiscard]] double seconds() const;  ///< wall time since construction [s]
+
+private:
+    void record(const std::vector<double>& x, const Evaluation& e, double seconds);
+
+    const Problem& problem_;
+    std::chrono::steady_clock::time_point start_;
+    std::vector<TraceEntry> trace_;
+    std::size_t failures_ = 0;
+    double best_value_;
+    std::vector<double> best_x_;
+    double last_seconds_ = 0.0;
+};
+
+/// Why a run stopped. Every result starts as not_run.
+enum class RunStatus {
+    not_run,
+    completed,         ///< the planned generations / budget were used
+    no_feasible_point  ///< every exact evaluation failed; best_x is empty
+};
+[[nodiscard]] std::string to_string(RunStatus status);
+
+}  // namespace gearopt::opt

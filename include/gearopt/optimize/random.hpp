@@ -1,0 +1,32 @@
+// A small seeded random source shared by the optimizers. All randomness of a run is drawn from one
+// Rng in the main thread (never inside evaluations), so a seeded run is identical whatever the thread
+// count. The draws are written out here (not std:: distributions, whose algorithms differ between
+// standard libraries) so a seed gives the same run on every platform.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+namespace gearopt::opt {
+
+class Rng {
+public:
+    explicit Rng(std::uint64_t seed) : engine_(seed) {}
+    /// Uniform in [0, 1), 53 random bits.
+    double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+    /// Uniform integer in [0, n), n >= 1 (rejection sampling: no modulo bias).
+    std::uint64_t below(std::uint64_t n) {
+        const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
+        std::uint64_t r = engine_();
+        while (r >= limit) r = engine_();
+        return r % n;
+    }
+    /// True with probability p.
+    bool bernoulli(double p) { return uniform() < p; }
+    std::uint64_t next() { return engine_(); }
+
+private:
+    std::mt19937_64 engine_;
+};
+
+}  // namespace gearopt::opt

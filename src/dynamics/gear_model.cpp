@@ -1,0 +1,177 @@
+// Construction of the dimensionless 1-DOF gear model from dimensional data (paper eqs. 2, 3, 8–11)
+// and evaluation of its stiffness series and smoothed contact force (eq. 5).
+#include "gearopt/dynamics/gear_model.hpp"
+
+#include "gearopt/common/error.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace gearopt::dyn {
+
+double FourierSeries::operator()(double theta) const {
+    double k = mean;
+    for (int j = 1; j <= harmonics(); ++j) k += amplitude[j - 1] * std::cos(j * theta - phase_rad[j - 1]);
+    return k;
+}
+
+FourierSeries fourier_from_samples(const std::vector<double>& samples, int harmonics) {
+    const int n = static_cast<int>(samples.size());
+    require(n >= 3, "fourier_from_samples", "samples.size()", n, "n >= 3");
+    const int nmax = (n - 1) / 2;
+    if (harmonics < 0) harmonics = nmax;
+    require(harmonics <= nmax, "fourier_from_samples", "harmonics", harmonics, "harmonics <= (n-1)/2 = " + std::to_string(nmax));
+    for (double s : samples) require(std::isfinite(s), "fourier_from_samples", "sample", s, "finite");
+    FourierSeries f;
+    double sum = 0.0;
+    for (double s : samples) sum += s;
+    f.mean = sum / n;
+    // c_j = (1/n) Σ s_i e^{−i j θ_i};  s(θ) ≈ c_0 + Σ 2|c_j| cos(jθ + arg c_j)  ⇒  k_j = 2|c_j|, φ_j = −arg c_j.
+    for (int j = 1; j <= harmonics; ++j) {
+        double re = 0.0, im = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double th = 2.0 * std::numbers::pi * static_cast<double>((static_cast<long>(j) * i) % n) / n;
+            re += samples[i] * std::cos(th);
+            im -= samples[i] * std::sin(th);
+        }
+        re /= n;
+        im /= n;
+        f.amplitude.push_back(2.0 * std::hypot(re, im));
+        f.phase_rad.push_back(-std::atan2(im, re));
+    }
+    return f;
+}
+
+double backside_phase_from_tooth_space(double tooth_space_mm, double base_diameter_mm) {
+    require(tooth_space_mm > 0, "backside_phase_from_tooth_space", "tooth_space_mm", tooth_space_mm, "> 0");
+    require(base_diameter_mm > 0, "backside_phase_from_tooth_space", "base_diameter_mm", base_diameter_mm, "> 0");
+    return tooth_space_mm / base_diameter_mm;
+}
+
+void GearPairData::validate() const {
+    const std::string w = "GearPairData";
+    const int n = static_cast<int>(mesh_stiffness_N_per_m.size());
+    require(n >= 3, w, "mesh_stiffness_N_per_m.size()", n, "n >= 3");
+    for (double k : mesh_stiffness_N_per_m)
+        require(std::isfinite(k) && k > 0, w, "mesh_stiffness_N_per_m[i]", k, "finite and > 0");
+    require(harmonics >= -1 && harmonics <= (n - 1) / 2, w, "harmonics", harmonics,
+            "-1 <= harmonics <= (n-1)/2 = " + std::to_string((n - 1) / 2));
+    require(base_radius_pinion_mm > 0, w, "base_radius_pinion_mm", base_radius_pinion_mm, "> 0");
+    require(base_radius_gear_mm > 0, w, "base_radius_gear_mm", base_radius_gear_mm, "> 0");
+    require(inertia_pinion_kg_m2 > 0, w, "inertia_pinion_kg_m2", inertia_pinion_kg_m2, "> 0");
+    require(inertia_gear_kg_m2 > 0, w, "inertia_gear_kg_m2", inertia_gear_kg_m2, "> 0");
+    require(pinion_torque_N_mm > 0, w, "pinion_torque_N_mm", pinion_torque_N_mm, "> 0");
+    require(backlash_mm > 0, w, "backlash_mm", backlash_mm, "> 0");
+    require(damping_ratio >= 0 && damping_ratio < 1, w, "damping_ratio", damping_ratio, "0 <= zeta < 1");
+    require(smoothing_lambda_per_m > 0, w, "smoothing_lambda_per_m", smoothing_lambda_per_m, "> 0");
+    require(std::isfinite(backside_phase_rad), w, "backside_phase_rad", backside_phase_rad, "finite");
+}
+
+void DimensionlessParameters::validate() const {
+    const std::string w = "DimensionlessParameters";
+    require(kbar.size() == phase_rad.size(), w, "phase_rad.size()", phase_rad.size(),
+            "== kbar.size() = " + std::to_string(kbar.size()));
+    for (double k : kbar) require(std::isfinite(k) && k >= 0, w, "kbar[j]", k, "finite and >= 0");
+    for (double p : phase_rad) require(std::isfinite(p), w, "phase_rad[j]", p, "finite");
+    double sum = 0.0;
+    for (double k : kbar) sum += k;
+    // Σ k̄_j < 1 guarantees k̄(τ) > 0 for every phase (a sufficient, not necessary, condition).
+    require(sum < 1.0, w, "sum(kbar)", sum, "sum(kbar) < 1 (mesh stiffness must stay positive)");
+    require(std::isfinite(force) && force > 0, w, "force", force, "F > 0");
+    require(damping_ratio >= 0 && damping_ratio < 1, w, "damping_ratio", damping_ratio, "0 <= zeta < 1");
+    require(std::isfinite(lambda_bar) && lambda_bar > 0, w, "lambda_bar", lambda_bar, "lambda_bar > 0");
+    require(std::isfinite(backside_phase_rad), w, "backside_phase_rad", backside_phase_rad, "finite");
+}
+
+GearDynamicModel::GearDynamicModel(const DimensionlessParameters& parameters) : p_(parameters) {
+    p_.validate();
+    precompute();
+}
+
+GearDynamicModel::GearDynamicModel(const GearPairData& d) {
+    d.validate();
+    const FourierSeries k = fourier_from_samples(d.mesh_stiffness_N_per_m, d.harmonics);
+    const double dg1 = 2.0 * d.base_radius_pinion_mm * 1e-3;  // base diameters [m]
+    const double dg2 = 2.0 * d.base_radius_gear_mm * 1e-3;
+    const double i1 = d.inertia_pinion_kg_m2, i2 = d.inertia_gear_kg_m2;
+    const double tg1 = d.pinion_torque_N_mm * 1e-3;  // [N m]
+    const double tg2 = tg1 * dg2 / dg1;
+    const double me = 1.0 / (dg1 * dg1 / (4.0 * i1) + dg2 * dg2 / (4.0 * i2));  // eq. 2
+    const double tg = me * (dg1 * tg1 / (2.0 * i1) + dg2 * tg2 / (2.0 * i2));   // eq. 3
+    const double b = 0.5 * d.backlash_mm * 1e-3;
+    const double k0 = k.mean;
+    scales_.available = true;
+    scales_.mean_stiffness_N_per_m = k0;
+    scales_.equivalent_mass_kg = me;
+    scales_.preload_N = tg;
+    scales_.natural_frequency_rad_s = std::sqrt(k0 / me);
+    scales_.half_backlash_m = b;
+    scales_.stiffness = k;
+    p_.kbar.clear();
+    for (double a : k.amplitude) p_.kbar.push_back(a / k0);  // k_j/(m_e ω_n²) = k_j/k0
+    p_.phase_rad = k.phase_rad;
+    p_.force = tg / (b * k0);  // T̄_g = T_g/(b m_e ω_n²)
+    p_.damping_ratio = d.damping_ratio;
+    p_.lambda_bar = d.smoothing_lambda_per_m * b;
+    p_.backside_phase_rad = d.backside_phase_rad;
+    p_.validate();
+    precompute();
+}
+
+void GearDynamicModel::precompute() {
+    const std::size_t n = p_.kbar.size();
+    ck_.resize(n);
+    sk_.resize(n);
+    cb_.resize(n);
+    sb_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        // cos(jθ − φ) = cos jθ cos φ + sin jθ sin φ; back side: φ → φ − ψ.
+        ck_[j] = p_.kbar[j] * std::cos(p_.phase_rad[j]);
+        sk_[j] = p_.kbar[j] * std::sin(p_.phase_rad[j]);
+        cb_[j] = p_.kbar[j] * std::cos(p_.phase_rad[j] - p_.backside_phase_rad);
+        sb_[j] = p_.kbar[j] * std::sin(p_.phase_rad[j] - p_.backside_phase_rad);
+    }
+}
+
+void GearDynamicModel::stiffness(double tau, double omega, double& k, double& k_back) const {
+    // cos jθ, sin jθ by the angle-addition recurrence: one sin/cos pair per call, whatever N.
+    const double th = omega * tau;
+    const double c1 = std::cos(th), s1 = std::sin(th);
+    double c = 1.0, s = 0.0;
+    k = 1.0;
+    k_back = 1.0;
+    for (std::size_t j = 0; j < ck_.size(); ++j) {
+        const double cn = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = cn;
+        k += ck_[j] * c + sk_[j] * s;
+        k_back += cb_[j] * c + sb_[j] * s;
+    }
+}
+
+double GearDynamicModel::mesh_stiffness(double tau, double omega) const {
+    double k, kb;
+    stiffness(tau, omega, k, kb);
+    return k;
+}
+
+void GearDynamicModel::smoothed_force(double x, double k, double k_back, double& force, double& dforce_dx) const {
+    // ½(1 + tanh z) = 1/(1 + e^{−2z}) avoids the cancellation of 1 + tanh z for z ≪ 0.
+    const double lb = p_.lambda_bar;
+    const double u = x - 1.0;
+    const double w = x + 1.0;
+    const double s1 = 1.0 / (1.0 + std::exp(-2.0 * lb * u));
+    const double s2 = 1.0 / (1.0 + std::exp(2.0 * lb * w));
+    const double f1 = u * s1;
+    const double f2 = w * s2;
+    const double df1 = s1 + 2.0 * lb * u * s1 * (1.0 - s1);
+    const double df2 = s2 - 2.0 * lb * w * s2 * (1.0 - s2);
+    force = k * f1 + k_back * f2;
+    dforce_dx = k * df1 + k_back * df2;
+}
+
+double GearDynamicModel::static_deflection(double tau, double omega) const {
+    return 1.0 + p_.force / mesh_stiffness(tau, omega);
+}
+
+}  // namespace gearopt::dyn

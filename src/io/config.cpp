@@ -1,0 +1,197 @@
+// Case configuration reader (see the header).
+#include <gearopt/io/config.hpp>
+
+#include <gearopt/common/error.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+namespace gearopt::io {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+auto positive = [](double v) { return v > 0; };
+auto non_negative = [](double v) { return v >= 0; };
+
+GearInput read_gear(TableReader t, const std::string& name) {
+    GearInput g;
+    g.name = name;
+    g.teeth = static_cast<int>(t.integer("teeth", [](long long v) { return v >= 5 && v <= 1000; }, "5 <= teeth <= 1000"));
+    g.module_mm = t.number("module_mm", positive, "module_mm > 0");
+    g.pressure_angle_deg = t.number("pressure_angle_deg", [](double v) { return v >= 10 && v <= 35; },
+                                    "10 <= pressure_angle_deg <= 35");
+    const bool has_mm = t.has("addendum_modification_mm"), has_x = t.has("profile_shift_coefficient");
+    if (has_mm == has_x)
+        throw InputError(t.file() + ": [" + name +
+                         "] needs exactly one of addendum_modification_mm (x·m) and profile_shift_coefficient (x)");
+    g.profile_shift_mm = has_mm ? t.number("addendum_modification_mm", [](double v) { return std::abs(v) < 1e3; }, "|value| < 1000")
+                                : g.module_mm * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; },
+                                                         "-3 <= x <= 3");
+    g.face_width_mm = t.number("face_width_mm", positive, "face_width_mm > 0");
+    g.hob_tip_radius_mm = t.number("hob_tip_radius_mm", non_negative, "hob_tip_radius_mm >= 0");
+    g.outer_diameter_mm = t.number("outer_diameter_mm", positive, "outer_diameter_mm > 0");
+    g.inner_diameter_mm = t.number("inner_diameter_mm", positive, "inner_diameter_mm > 0");
+    const bool has_root = t.has("root_diameter_mm"), has_hob = t.has("hob_addendum_mm");
+    if (has_root == has_hob)
+        throw InputError(t.file() + ": [" + name + "] needs exactly one of root_diameter_mm and hob_addendum_mm");
+    const double r = g.module_mm * g.teeth / 2.0;
+    if (has_root) {
+        const double df = t.number("root_diameter_mm", positive, "root_diameter_mm > 0");
+        require(df < g.outer_diameter_mm, t.file(), name + ".root_diameter_mm", df,
+                "the rule: root_diameter_mm < outer_diameter_mm");
+        g.hob_addendum_mm = r + g.profile_shift_mm - df / 2.0;  // r_f = r − h_a0 + x m
+        require(g.hob_addendum_mm > g.hob_tip_radius_mm, t.file(), name + ".root_diameter_mm", df,
+                "the rule: the hob addendum it implies (r + x·m − d_f/2 = " + std::to_string(g.hob_addendum_mm) +
+                    " mm) must exceed the hob tip radius");
+    } else {
+        g.hob_addendum_mm = t.number("hob_addendum_mm", positive, "hob_addendum_mm > 0");
+        require(g.hob_addendum_mm > g.hob_tip_radius_mm, t.file(), name + ".hob_addendum_mm", g.hob_addendum_mm,
+                "the rule: hob_addendum_mm > hob_tip_radius_mm");
+    }
+    g.youngs_modulus_MPa = t.number("youngs_modulus_MPa", positive, "youngs_modulus_MPa > 0");
+    g.poisson_ratio = t.number("poisson_ratio", [](double v) { return v > 0 && v < 0.5; }, "0 < poisson_ratio < 0.5");
+    g.inertia_kgm2 = t.number("inertia_kgm2", positive, "inertia_kgm2 > 0");
+    g.mass_kg = t.optional_number("mass_kg", positive, "mass_kg > 0");
+    g.stated_thickness_mm = t.optional_number("thickness_mm", positive, "thickness_mm > 0");
+    g.stated_base_radius_mm = t.optional_number("base_radius_mm", positive, "base_radius_mm > 0");
+    g.stated_pitch_radius_mm = t.optional_number("pitch_radius_mm", positive, "pitch_radius_mm > 0");
+    require(g.inner_diameter_mm < g.outer_diameter_mm, t.file(), name + ".inner_diameter_mm", g.inner_diameter_mm,
+            "the rule: inner_diameter_mm < outer_diameter_mm");
+    t.finish();
+    return g;
+}
+
+FlankRelief read_flank(TableReader t) {
+    FlankRelief f;
+    f.tip_start_roll = t.number("tip_start_roll_deg", non_negative, "tip_start_roll_deg >= 0") * kDeg;
+    f.tip_mag_um = t.number("tip_mag_um", non_negative, "tip_mag_um >= 0 (a negative relief is excess material)");
+    f.root_start_roll = t.number("root_start_roll_deg", non_negative, "root_start_roll_deg >= 0") * kDeg;
+    f.root_mag_um = t.number("root_mag_um", non_negative, "root_mag_um >= 0 (a negative relief is excess material)");
+    // root_end_roll_deg is derived (start of active profile); accepted when it matches, for result files.
+    t.optional_number("root_end_roll_deg");
+    t.finish();
+    return f;
+}
+}  // namespace
+
+const std::vector<std::string>& known_sections() {
+    static const std::vector<std::string> s{"case", "pair", "pinion", "gear", "relief", "fem", "contact",
+                                            "optimizer", "surrogate", "polish", "dynamics", "reliability"};
+    return s;
+}
+
+ReliefInput read_relief(TableReader& t) {
+    ReliefInput r;
+    r.given = true;
+    r.shape = t.string("type", {"linear", "parabolic"}) == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
+    r.pinion = read_flank(t.table("pinion"));
+    r.gear = read_flank(t.table("gear"));
+    t.finish();
+    return r;
+}
+
+Case load_case(const std::string& path) {
+    Case c;
+    c.config.path = path;
+    c.config.document = parse_toml_file(path);
+    TableReader root(path, c.config.document, "");
+    for (const auto& [k, v] : c.config.document) {
+        const std::string key(k.str());
+        const auto& ks = known_sections();
+        if (std::find(ks.begin(), ks.end(), key) == ks.end())
+            throw input_error(path, key, v.is_table() ? "(a table)" : "(a value)",
+                              "the rule: unknown section (known: case, pair, pinion, gear, relief, fem, contact, "
+                              "optimizer, surrogate, polish, dynamics, reliability)");
+        if (!v.is_table()) throw input_error(path, key, "(a value)", "the rule: must be a table [" + key + "]");
+    }
+    if (auto t = root.optional_table("case")) {
+        c.config.title = t->string_or("title", "");
+        t->string_or("description", "");
+        t->finish();
+    }
+    {
+        TableReader t = root.table("pair");
+        PairInput& p = c.config.pair;
+        p.centre_distance_mm = t.number("centre_distance_mm", positive, "centre_distance_mm > 0");
+        p.torque_Nmm = t.number("torque_Nmm", non_negative, "torque_Nmm >= 0");
+        p.damping_ratio = t.number_or("damping_ratio", 0.01, [](double v) { return v >= 0 && v < 1; }, "0 <= damping_ratio < 1");
+        p.stated_backlash_mm = t.optional_number("backlash_mm", non_negative, "backlash_mm >= 0");
+        p.stated_backlash_loa_mm = t.optional_number("backlash_line_of_action_mm", non_negative, ">= 0");
+        p.backside_phase_rad = t.optional_number("backside_stiffness_phase_rad");
+        p.stated_transmission_ratio = t.optional_number("transmission_ratio", positive, "transmission_ratio > 0");
+        p.stated_contact_ratio = t.optional_number("contact_ratio", positive, "contact_ratio > 0");
+        t.finish();
+    }
+    c.config.pair.pinion = read_gear(root.table("pinion"), "pinion");
+    c.config.pair.gear = read_gear(root.table("gear"), "gear");
+    if (auto t = root.optional_table("relief")) c.config.relief = read_relief(*t);
+    // Stage sections are read (and checked) by the stage that uses them; mark them consumed here.
+    for (const auto& s : known_sections())
+        if (root.has(s)) (void)root.optional_table(s);
+    root.finish();
+
+    c.geometry = make_pair_geometry(c.config.pair, path);
+    if (c.config.relief.given) {
+        c.relief.shape = c.config.relief.shape;
+        c.relief.pinion = c.config.relief.pinion;
+        c.relief.gear = c.config.relief.gear;
+        validate_relief(c.relief, c.geometry, path);
+    } else {
+        c.relief = no_relief(c.geometry);
+    }
+    return c;
+}
+
+ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry) {
+    ReliefDesign d;
+    const bool is_json = path.size() >= 5 && path.substr(path.size() - 5) == ".json";
+    if (is_json) {
+        std::ifstream in(path);
+        if (!in) throw InputError(path + ": file not found");
+        nlohmann::json j;
+        try {
+            in >> j;
+        } catch (const std::exception& e) {
+            throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+        }
+        if (!j.contains("relief") || !j["relief"].is_object())
+            throw InputError(path + ": relief is missing (expected the result.json of gearopt optimize)");
+        const auto& r = j["relief"];
+        auto num = [&](const nlohmann::json& o, const std::string& gear, const char* key) {
+            if (!o.contains(key) || !o[key].is_number())
+                throw InputError(path + ": relief." + gear + "." + key + " is missing or not a number");
+            return o[key].get<double>();
+        };
+        const std::string type = r.value("type", "");
+        if (type != "linear" && type != "parabolic")
+            throw input_error(path, "relief.type", "\"" + type + "\"", "the rule: must be \"linear\" or \"parabolic\"");
+        d.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
+        for (int k = 0; k < 2; ++k) {
+            const std::string gear = k == 0 ? "pinion" : "gear";
+            if (!r.contains(gear)) throw InputError(path + ": relief." + gear + " is missing");
+            FlankRelief& f = k == 0 ? d.pinion : d.gear;
+            f.tip_start_roll = num(r[gear], gear, "tip_start_roll_deg") * kDeg;
+            f.tip_mag_um = num(r[gear], gear, "tip_mag_um");
+            f.root_start_roll = num(r[gear], gear, "root_start_roll_deg") * kDeg;
+            f.root_mag_um = num(r[gear], gear, "root_mag_um");
+        }
+    } else {
+        toml::table doc = parse_toml_file(path);
+        TableReader root(path, doc, "");
+        TableReader t = root.table("relief");
+        ReliefInput ri = read_relief(t);
+        root.finish();
+        d.shape = ri.shape;
+        d.pinion = ri.pinion;
+        d.gear = ri.gear;
+    }
+    validate_relief(d, geometry, path);
+    return d;
+}
+
+}  // namespace gearopt::io

@@ -1,0 +1,121 @@
+// Exact-evaluation recorder and thread-pool batch evaluation (see problem.hpp).
+#include "gearopt/optimize/problem.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <thread>
+
+#include "gearopt/common/error.hpp"
+
+namespace gearopt::opt {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Failure modes of one exact evaluation collapse into Evaluation::failure(); anything else (a bug,
+// invalid input) is not an expected numerical outcome and propagates.
+Evaluation evaluate_one(const Problem& problem, std::span<const double> x) {
+    try {
+        const std::optional<double> v = problem.evaluate(x);
+        if (!v || !std::isfinite(*v)) return Evaluation::failure();
+        return Evaluation{*v, true};
+    } catch (const NumericalError&) {
+        return Evaluation::failure();
+    }
+}
+}  // namespace
+
+void validate_problem(const Problem& problem) {
+    const std::string where = "Problem '" + problem.name() + "'";
+    const std::size_t d = problem.dimension();
+    require(d >= 1, where, "dimension", d, "dimension >= 1");
+    const Bounds b = problem.bounds();
+    require(b.lower.size() == d, where, "bounds.lower.size()", b.lower.size(), "size == dimension");
+    require(b.upper.size() == d, where, "bounds.upper.size()", b.upper.size(), "size == dimension");
+    for (std::size_t i = 0; i < d; ++i) {
+        const std::string key = "bounds[" + std::to_string(i) + "]";
+        require(std::isfinite(b.lower[i]) && std::isfinite(b.upper[i]), where, key + ".lower/upper",
+                std::to_string(b.lower[i]) + "/" + std::to_string(b.upper[i]), "finite bounds");
+        require(b.lower[i] < b.upper[i], where, key + ".lower", b.lower[i], "lower < upper");
+    }
+}
+
+Evaluation Evaluation::failure() { return Evaluation{kInf, false}; }
+
+bool better(const Evaluation& a, const Evaluation& b) {
+    if (a.ok != b.ok) return a.ok;
+    return a.ok && a.value < b.value;
+}
+
+unsigned resolve_threads(unsigned threads) {
+    if (threads > 0) return threads;
+    return std::max(1u, std::thread::hardware_concurrency());
+}
+
+std::string to_string(RunStatus status) {
+    switch (status) {
+        case RunStatus::not_run: return "not run";
+        case RunStatus::completed: return "completed";
+        case RunStatus::no_feasible_point: return "no feasible point: every exact evaluation failed";
+    }
+    return "unknown";
+}
+
+EvaluationRecorder::EvaluationRecorder(const Problem& problem)
+    : problem_(problem), start_(std::chrono::steady_clock::now()), best_value_(kInf) {}
+
+double EvaluationRecorder::seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void EvaluationRecorder::record(const std::vector<double>& x, const Evaluation& e, double seconds) {
+    last_seconds_ = std::max(last_seconds_, seconds);
+    if (!e.ok) ++failures_;
+    if (e.ok && e.value < best_value_) {
+        best_value_ = e.value;
+        best_x_ = x;
+    }
+    trace_.push_back(TraceEntry{trace_.size() + 1, e.value, e.ok, best_value_, last_seconds_});
+}
+
+Evaluation EvaluationRecorder::evaluate(std::span<const double> x) {
+    const Evaluation e = evaluate_one(problem_, x);
+    record(std::vector<double>(x.begin(), x.end()), e, seconds());
+    return e;
+}
+
+std::vector<Evaluation> EvaluationRecorder::evaluate_batch(const std::vector<std::vector<double>>& points,
+                                                           unsigned threads) {
+    const std::size_t n = points.size();
+    std::vector<Evaluation> results(n);
+    std::vector<double> finished(n, 0.0);
+    std::vector<std::exception_ptr> errors(n);
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
+            try {
+                results[i] = evaluate_one(problem_, points[i]);
+            } catch (...) {
+                errors[i] = std::current_exception();
+            }
+            finished[i] = seconds();
+        }
+    };
+    const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(resolve_threads(threads), n));
+    if (workers <= 1) {
+        work();
+    } else {
+        std::vector<std::jthread> pool;
+        pool.reserve(workers);
+        for (unsigned t = 0; t < workers; ++t) pool.emplace_back(work);
+    }  // jthreads join here
+    for (std::size_t i = 0; i < n; ++i)
+        if (errors[i]) std::rethrow_exception(errors[i]);
+    for (std::size_t i = 0; i < n; ++i) record(points[i], results[i], finished[i]);
+    return results;
+}
+
+}  // namespace gearopt::opt
