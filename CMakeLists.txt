@@ -64,6 +64,7 @@ target_link_libraries(gearopt PRIVATE gearopt_lib CLI11::CLI11 gearopt_warnings)
 if(GEAROPT_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2.13 REQUIRED)
+  set(CMAKE_WARN_DEPRECATED OFF)  # ParseAndAddCatchTests is deprecated, but it is the one that sets labels
   include(ParseAndAddCatchTests)
   set(PARSE_CATCH_TESTS_ADD_TARGET_IN_TEST_NAME ON)
   set(PARSE_CATCH_TESTS_ADD_TO_CONFIGURE_DEPENDS ON)

@@ -53,14 +53,13 @@ std::vector<ProfilePoint> generate_tooth_profile(const PairGeometry& pg, int gea
     }
     std::vector<ProfilePoint> out;
     out.reserve(2 * right.size());
-    for (auto it = right.rbegin(); it != right.rend(); ++it) {
-        ProfilePoint q = *it;
-        q.x_mm = -q.x_mm;
-        q.side = -1;
-        if (q.segment == "tip" && q.x_mm == 0.0) continue;  // the centre point appears once
-        out.push_back(q);
+    for (const auto& q : right) {  // left flank: mirror image, from the left space middle to the tip centre
+        ProfilePoint m = q;
+        m.x_mm = -m.x_mm;
+        m.side = -1;
+        out.push_back(m);
     }
-    for (const auto& q : right) out.push_back(q);
+    for (auto it = right.rbegin() + 1; it != right.rend(); ++it) out.push_back(*it);  // tip centre once
     return out;
 }
 

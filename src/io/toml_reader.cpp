@@ -3,9 +3,29 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <sstream>
+#include <vector>
 
 namespace gearopt::io {
+
+namespace {
+/// Levenshtein distance, to point a missing key at its likely misspelling.
+size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+}  // namespace
 
 TableReader::TableReader(std::string file, const toml::table& table, std::string path)
     : file_(std::move(file)), table_(&table), path_(std::move(path)) {}
@@ -15,7 +35,18 @@ bool TableReader::has(const std::string& key) const { return table_->contains(ke
 const toml::node* TableReader::get(const std::string& key, bool required) {
     const toml::node* node = table_->get(key);
     if (!node) {
-        if (required) throw InputError(file_ + ": " + key_path(key) + " is missing (required key)");
+        if (required) {
+            std::string hint;
+            for (const auto& [k, v] : *table_) {
+                const std::string other(k.str());
+                if (!used_.count(other) && edit_distance(other, key) <= 3) {
+                    hint.append(hint.empty() ? "; the table has an unknown key '" : ", '");
+                    hint.append(key_path(other));
+                    hint.push_back('\'');
+                }
+            }
+            throw InputError(file_ + ": " + key_path(key) + " is missing (required key)" + (hint.empty() ? "" : hint + " (a typo?)"));
+        }
         return nullptr;
     }
     used_.insert(key);

@@ -1,0 +1,42 @@
+// `gearopt geometry` end to end: outputs and their contract, exit codes, nothing written on bad input.
+#include <catch2/catch.hpp>
+
+#include "support/test_support.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+using namespace gearopt;
+using Catch::Matchers::Contains;
+
+TEST_CASE("gearopt geometry writes the calculation sheet and its files", "[app][cli]") {
+    test::TempDir tmp;
+    std::string out;
+    const std::string dir = (tmp.path / "run").string();
+    REQUIRE(test::run_gearopt("geometry " + test::source_path("configs/paper_case_a.toml") + " --out " + dir, out, tmp) == 0);
+    CHECK_THAT(out, Contains("contact ratio eps_alpha") && Contains("1.28565"));
+    for (const char* f : {"geometry.json", "profile.csv", "kchart.csv", "mesh.svg", "kchart.svg"})
+        CHECK(std::filesystem::exists(std::filesystem::path(dir) / f));
+    const auto j = nlohmann::json::parse(test::read_file(dir + "/geometry.json"));
+    CHECK(j["path_mm"]["AD"].get<double>() == Approx(8.8564).margin(1e-4));
+    CHECK(j["pinion"]["roll_angle_deg"]["pitch"].get<double>() == Approx(27.4899).margin(1e-4));
+    // A second run into the same folder is refused: an earlier run is never overwritten.
+    CHECK(test::run_gearopt("geometry " + test::source_path("configs/paper_case_a.toml") + " --out " + dir, out, tmp) == 2);
+    CHECK_THAT(out, Contains("never overwrites"));
+}
+
+TEST_CASE("gearopt geometry on a bad config exits 2 and writes nothing", "[app][cli][input]") {
+    test::TempDir tmp;
+    std::string text = test::read_file(test::source_path("configs/paper_case_a.toml"));
+    text.replace(text.find("teeth = 28"), 10, "teeth = 2");
+    const std::string cfg = tmp.write("bad.toml", text);
+    const std::string dir = (tmp.path / "run").string();
+    std::string out;
+    CHECK(test::run_gearopt("geometry " + cfg + " --out " + dir, out, tmp) == 2);
+    CHECK_THAT(out, Contains("bad.toml") && Contains("pinion.teeth = 2") && Contains("5 <= teeth"));
+    CHECK_FALSE(std::filesystem::exists(dir));
+    int entries = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path)) ++entries;
+    CHECK(entries == 2);  // bad.toml and the run log only
+}

@@ -1,0 +1,120 @@
+// Case files: every bad input is refused with a message naming the file, the key, the value and the rule.
+#include <catch2/catch.hpp>
+
+#include <gearopt/common/error.hpp>
+#include <gearopt/io/config.hpp>
+
+#include "support/test_support.hpp"
+
+#include <regex>
+
+using namespace gearopt;
+using Catch::Matchers::Contains;
+
+namespace {
+std::string base_config() { return test::read_file(test::source_path("configs/paper_case_a.toml")); }
+
+/// Replaces the first line matching `pattern` (a regex) by `replacement`.
+std::string edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
+    return std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
+}
+
+std::string load_error(const std::string& text) {
+    test::TempDir tmp;
+    const std::string path = tmp.write("bad.toml", text);
+    try {
+        io::load_case(path);
+    } catch (const InputError& e) {
+        std::string msg = e.what();
+        REQUIRE_THAT(msg, Contains("bad.toml"));  // every message names the file
+        return msg;
+    }
+    FAIL("the bad config was accepted");
+    return "";
+}
+
+const char* kRelief = R"(
+[relief]
+type = "linear"
+[relief.pinion]
+tip_start_roll_deg = 30.0
+tip_mag_um = 10.0
+root_start_roll_deg = 25.0
+root_mag_um = 5.0
+[relief.gear]
+tip_start_roll_deg = 30.0
+tip_mag_um = 10.0
+root_start_roll_deg = 25.0
+root_mag_um = 5.0
+)";
+}  // namespace
+
+TEST_CASE("the shipped configs load", "[io][config]") {
+    CHECK_NOTHROW(io::load_case(test::source_path("configs/paper_case_a.toml")));
+    CHECK_NOTHROW(io::load_case(test::source_path("configs/fzg_c14.toml")));
+    test::TempDir tmp;
+    const io::Case c = io::load_case(tmp.write("r.toml", base_config() + kRelief));
+    CHECK(c.relief.pinion.tip_mag_um == 10.0);
+    CHECK(std::abs(c.relief.gear.root_start_roll - 25.0 * M_PI / 180) < 1e-15);
+}
+
+TEST_CASE("bad configs are refused with file, key, value and rule", "[io][config][input]") {
+    const std::string b = base_config();
+    SECTION("unknown key (a typo)") {
+        CHECK_THAT(load_error(edit(b, "face_width_mm = 20.0", "face_widht_mm = 20.0")),
+                   Contains("pinion.face_widht_mm") && Contains("unknown key") && Contains("face_width_mm is missing"));
+    }
+    SECTION("missing required key") {
+        CHECK_THAT(load_error(edit(b, "torque_Nmm = 470000.0", "")), Contains("pair.torque_Nmm is missing"));
+    }
+    SECTION("negative module") {
+        CHECK_THAT(load_error(edit(b, "module_mm = 3.0", "module_mm = -3.0")),
+                   Contains("pinion.module_mm = -3") && Contains("module_mm > 0"));
+    }
+    SECTION("Poisson's ratio out of range") {
+        CHECK_THAT(load_error(edit(b, "poisson_ratio = 0.3", "poisson_ratio = 0.6")),
+                   Contains("poisson_ratio = 0.6") && Contains("0 < poisson_ratio < 0.5"));
+    }
+    SECTION("a string where a number belongs") {
+        CHECK_THAT(load_error(edit(b, "centre_distance_mm = 111.0", "centre_distance_mm = \"111\"")),
+                   Contains("pair.centre_distance_mm = \"111\"") && Contains("must be a number"));
+    }
+    SECTION("non-integer tooth count") {
+        CHECK_THAT(load_error(edit(b, "teeth = 28", "teeth = 28.5")), Contains("pinion.teeth") && Contains("integer"));
+    }
+    SECTION("both profile-shift keys") {
+        CHECK_THAT(load_error(edit(b, "addendum_modification_mm = 1.927", "addendum_modification_mm = 1.927\nprofile_shift_coefficient = 0.64")),
+                   Contains("exactly one of addendum_modification_mm"));
+    }
+    SECTION("unknown section") {
+        CHECK_THAT(load_error(b + "\n[optimiser]\nseed = 1\n"), Contains("optimiser") && Contains("unknown section"));
+    }
+    SECTION("TOML syntax error with its line") {
+        CHECK_THAT(load_error(edit(b, "teeth = 28", "teeth = = 28")), Contains("bad.toml:") && Contains("syntax error"));
+    }
+    SECTION("relief type not linear or parabolic") {
+        CHECK_THAT(load_error(b + edit(kRelief, "\"linear\"", "\"cubic\"")),
+                   Contains("relief.type = \"cubic\"") && Contains("\"linear\" | \"parabolic\""));
+    }
+    SECTION("negative relief magnitude") {
+        CHECK_THAT(load_error(b + edit(kRelief, "tip_mag_um = 10.0", "tip_mag_um = -1.0")),
+                   Contains("relief.pinion.tip_mag_um = -1") && Contains("excess material"));
+    }
+    SECTION("relief start outside its range, with the range") {
+        CHECK_THAT(load_error(b + edit(kRelief, "tip_start_roll_deg = 30.0", "tip_start_roll_deg = 40.0")),
+                   Contains("relief.pinion.tip_start_roll_deg = 40") && Contains("allowed range [27.4899") &&
+                       Contains("35.8332"));
+    }
+    SECTION("bore outside the root circle") {
+        CHECK_THAT(load_error(edit(b, "inner_diameter_mm = 40.0", "inner_diameter_mm = 85.0")),
+                   Contains("inner_diameter_mm = 85"));
+    }
+    SECTION("centre distance too small: teeth interfere") {
+        CHECK_THAT(load_error(edit(b, "centre_distance_mm = 111.0", "centre_distance_mm = 109.0")),
+                   Contains("pair.centre_distance_mm = 109") && Contains("interfere"));
+    }
+    SECTION("unknown relief key") {
+        CHECK_THAT(load_error(b + edit(kRelief, "root_mag_um = 5.0", "root_mag_um = 5.0\nroot_magnitude = 1")),
+                   Contains("relief.pinion.root_magnitude") && Contains("unknown key"));
+    }
+}

@@ -1,0 +1,46 @@
+// Shared helpers for the tests: paths to the source tree and the built executable, temporary files.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace gearopt::test {
+
+inline std::string source_path(const std::string& rel) { return std::string(GEAROPT_SOURCE_DIR) + "/" + rel; }
+
+/// A fresh temporary folder, removed at scope exit.
+struct TempDir {
+    std::filesystem::path path;
+    TempDir() {
+        std::random_device rd;
+        path = std::filesystem::temp_directory_path() / ("gearopt-test-" + std::to_string(rd()) + std::to_string(rd()));
+        std::filesystem::create_directories(path);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    std::string write(const std::string& name, const std::string& text) const {
+        std::ofstream(path / name) << text;
+        return (path / name).string();
+    }
+};
+
+inline std::string read_file(const std::string& path) {
+    std::ifstream in(path);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Runs the gearopt executable with `args`; returns the exit code, captures stdout+stderr in `output`.
+inline int run_gearopt(const std::string& args, std::string& output, const TempDir& tmp) {
+    const std::string log = (tmp.path / "run.log").string();
+    const std::string cmd = std::string(GEAROPT_BINARY) + " " + args + " >" + log + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    output = read_file(log);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace gearopt::test
