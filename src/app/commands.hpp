@@ -16,9 +16,11 @@ struct Command {
 using CommandList = std::vector<Command>;
 
 Command register_geometry(CLI::App& app);
+Command register_ste(CLI::App& app);
 
 inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_geometry(app));
+    list.push_back(register_ste(app));
 }
 
 }  // namespace gearopt::app

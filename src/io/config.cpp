@@ -195,3 +195,44 @@ ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geome
 }
 
 }  // namespace gearopt::io
+
+namespace gearopt::io {
+
+contact::EvaluatorSettings read_evaluator_settings(const CaseConfig& config) {
+    contact::EvaluatorSettings s;
+    const std::string& f = config.path;
+    if (const toml::table* t = config.document["fem"].as_table()) {
+        TableReader r(f, *t, "fem");
+        auto count = [&](const char* key, int fallback) {
+            return static_cast<int>(r.integer_or(key, fallback, [](long long v) { return v >= 1 && v <= 400; }, "1 <= count <= 400"));
+        };
+        s.mesh.teeth = count("teeth", s.mesh.teeth);
+        s.mesh.across = count("across_elements", s.mesh.across);
+        s.mesh.flank = count("flank_elements", s.mesh.flank);
+        s.mesh.fillet = count("fillet_elements", s.mesh.fillet);
+        s.mesh.foot = count("foot_elements", s.mesh.foot);
+        s.mesh.root = count("root_elements", s.mesh.root);
+        s.mesh.rim = count("rim_elements", s.mesh.rim);
+        s.mesh.flank_grading = r.number_or("flank_grading", s.mesh.flank_grading);
+        s.mesh.refinement = r.number_or("refinement", s.mesh.refinement);
+        s.compliance.samples = count("flank_samples", s.compliance.samples);
+        s.compliance.reference_depth_mm = r.number_or("reference_depth_mm", s.compliance.reference_depth_mm);
+        s.compliance.load_half_width_mm = r.number_or("load_half_width_mm", s.compliance.load_half_width_mm);
+        s.compliance.max_offset = count("neighbour_teeth", s.compliance.max_offset);
+        s.use_cache = r.boolean_or("cache", s.use_cache);
+        r.finish();
+    }
+    if (const toml::table* t = config.document["contact"].as_table()) {
+        TableReader r(f, *t, "contact");
+        s.contact.positions = static_cast<int>(r.integer_or("positions", s.contact.positions));
+        s.contact.tip_edge_radius_mm = r.number_or("tip_edge_radius_mm", s.contact.tip_edge_radius_mm);
+        s.contact.max_rigid_gap_mm = r.number_or("max_rigid_gap_mm", s.contact.max_rigid_gap_mm);
+        r.finish();
+    }
+    s.mesh.validate(f, std::min(config.pair.pinion.teeth, config.pair.gear.teeth));
+    s.compliance.validate(f);
+    s.contact.validate(f);
+    return s;
+}
+
+}  // namespace gearopt::io

@@ -129,3 +129,121 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
 }
 
 }  // namespace gearopt::io
+
+#include <gearopt/io/output.hpp>
+
+namespace gearopt::io {
+
+nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
+                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t) {
+    const PairGeometry& g = model.geometry();
+    nlohmann::json harm = nlohmann::json::array(), phases = nlohmann::json::array();
+    for (const auto& h : s.harmonics_um) harm.push_back(h.amplitude), phases.push_back(h.phase);
+    nlohmann::json kharm = nlohmann::json::array();
+    for (const auto& h : s.stiffness.harmonics_n_per_mm) kharm.push_back({{"amplitude_N_per_m", 1e3 * h.amplitude}, {"phase_rad", h.phase}});
+    nlohmann::json ste_um = nlohmann::json::array();
+    for (int i = 0; i < e.ste_mm.size(); ++i) ste_um.push_back(1e3 * e.ste_mm[i]);
+    const auto& c1 = model.pinion_compliance();
+    return {{"geometry", geometry_json(g)},
+            {"relief", relief_json(relief, g)},
+            {"torque_Nmm", torque_Nmm},
+            {"total_load_N", e.total_load_N},
+            {"ste",
+             {{"peak_to_peak_um", s.peak_to_peak_um},
+              {"mean_um", s.mean_um},
+              {"harmonics_um", harm},
+              {"harmonic_phases_rad", phases},
+              {"harmonic_objective_um", s.harmonic_objective_um},
+              {"positions", static_cast<int>(e.positions.size())},
+              {"curve_um", ste_um}}},
+            {"mesh_stiffness",
+             {{"mean_N_per_m", s.stiffness.mean_n_per_m()},
+              {"harmonics", kharm},
+              {"equivalent_mass_kg", s.equivalent_mass_kg},
+              {"omega_n_rad_s", s.omega_n_rad_s}}},
+            {"contact",
+             {{"max_pairs_in_contact", s.max_pairs_in_contact},
+              {"min_pairs_in_contact", s.min_pairs_in_contact},
+              {"extended_contact_mm", s.approach_extension_mm + s.recess_extension_mm},
+              {"approach_extension_mm", s.approach_extension_mm},
+              {"recess_extension_mm", s.recess_extension_mm},
+              {"max_load_share", s.max_load_share},
+              {"min_load_share", s.min_load_share},
+              {"contact_loss", s.contact_loss}}},
+            {"solver",
+             {{"failed_positions", e.failed_positions},
+              {"max_torque_residual", s.max_torque_residual},
+              {"max_penetration_um", s.max_penetration_um}}},
+            {"model",
+             {{"pinion_dofs", c1.dofs},
+              {"gear_dofs", model.gear_compliance().dofs},
+              {"reference_depth_mm", c1.depth},
+              {"load_half_width_mm", c1.load_half_width},
+              {"flank_samples", static_cast<int>(c1.roll.size())},
+              {"boundary_condition", "bore bonded to a rigid fixed shaft (bore nodes clamped)"}}},
+            {"timing",
+             {{"compliance_s", t.compliance_s},
+              {"compliance_cached", t.compliance_cached},
+              {"evaluation_ms", t.evaluation_ms},
+              {"evaluation_repeats", t.evaluation_repeats}}}};
+}
+
+std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e) {
+    int lo = 100, hi = -100;
+    for (const auto& p : model.positions())
+        for (const auto& c : p.candidates) lo = std::min(lo, c.pair), hi = std::max(hi, c.pair);
+    CsvTable t;
+    t.header = {"position", "pinion_roll_deg", "ste_um"};
+    for (int n = lo; n <= hi; ++n) t.header.push_back("load_pair_" + std::to_string(n) + "_N");
+    t.header.push_back("mesh_stiffness_N_per_um");
+    for (size_t i = 0; i < e.positions.size(); ++i) {
+        std::vector<std::string> row{std::to_string(i), num(model.pinion_roll(static_cast<int>(i)) * kDeg),
+                                     num(e.positions[i].ste_um)};
+        std::vector<double> loads(hi - lo + 1, 0.0);
+        const auto& cands = model.positions()[i].candidates;
+        for (size_t k = 0; k < cands.size(); ++k) loads[cands[k].pair - lo] = e.positions[i].loads_N[k];
+        for (double L : loads) row.push_back(num(L));
+        row.push_back(e.ste_mm[i] > 0 ? num(1e-3 * e.total_load_N / e.ste_mm[i]) : "");
+        t.add(row);
+    }
+    return t.str();
+}
+
+std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t) {
+    const PairGeometry& g = model.geometry();
+    std::ostringstream o;
+    char b[200];
+    auto put = [&](const char* label, double v, const char* unit, int prec = 4) {
+        std::snprintf(b, sizeof b, "  %-44s %12.*f  %s\n", label, prec, v, unit);
+        o << b;
+    };
+    o << "gearopt ste: static transmission error over one mesh cycle\n\n";
+    put("peak-to-peak", s.peak_to_peak_um, "um");
+    put("mean", s.mean_um, "um");
+    for (size_t j = 0; j < s.harmonics_um.size(); ++j) {
+        char label[64];
+        std::snprintf(label, sizeof label, "harmonic %zu of the mesh frequency", j + 1);
+        put(label, s.harmonics_um[j].amplitude, "um");
+    }
+    put("average of the first seven harmonics", s.harmonic_objective_um, "um");
+    put("mean mesh stiffness k0", 1e-3 * s.stiffness.mean_n_per_mm, "N/um");
+    put("mean mesh stiffness per face width", 1e-3 * s.stiffness.mean_n_per_mm / std::min(g.pinion.face_width, g.gear.face_width), "N/(mm um)");
+    put("equivalent mass m_e (eq. 2)", s.equivalent_mass_kg, "kg", 5);
+    put("natural frequency omega_n (eq. 10)", s.omega_n_rad_s, "rad/s", 1);
+    std::snprintf(b, sizeof b, "  %-44s %12d / %d\n", "pairs in contact (min / max)", s.min_pairs_in_contact,
+                  s.max_pairs_in_contact);
+    o << b;
+    std::snprintf(b, sizeof b, "  %-44s %12.4f / %.4f\n", "largest / smallest load share of a loaded pair",
+                  s.max_load_share, s.min_load_share);
+    o << b;
+    put("contact before A (approach, off the path)", s.approach_extension_mm, "mm");
+    put("contact beyond E (recess, off the path)", s.recess_extension_mm, "mm");
+    put("theoretical path of contact A-E", g.E - g.A, "mm");
+    put("max torque-balance residual (relative)", s.max_torque_residual, "", 2);
+    if (s.contact_loss) o << "  note: some position carries no load or did not converge\n";
+    put("compliance (both gears)", t.compliance_s, t.compliance_cached ? "s (cached)" : "s (computed)", 3);
+    put("one evaluation (median)", t.evaluation_ms, "ms", 3);
+    return o.str();
+}
+
+}  // namespace gearopt::io

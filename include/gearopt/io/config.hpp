@@ -50,3 +50,12 @@ ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geome
 const std::vector<std::string>& known_sections();
 
 }  // namespace gearopt::io
+
+#include <gearopt/contact/ltca.hpp>
+
+namespace gearopt::io {
+
+/// Reads the [fem] and [contact] sections of a case (defaults for what is absent).
+contact::EvaluatorSettings read_evaluator_settings(const CaseConfig& config);
+
+}  // namespace gearopt::io

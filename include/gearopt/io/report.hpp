@@ -20,3 +20,27 @@ nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
 std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, const std::string& title);
 
 }  // namespace gearopt::io
+
+#include <gearopt/contact/ltca.hpp>
+
+namespace gearopt::io {
+
+/// Timing of an STE run.
+struct SteTiming {
+    double compliance_s = 0;
+    bool compliance_cached = false;
+    double evaluation_ms = 0;  ///< median of repeated complete evaluations
+    int evaluation_repeats = 0;
+};
+
+/// ste.json (contract "ste").
+nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
+                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t);
+
+/// The per-position table of ste.csv.
+std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e);
+
+/// The printed STE report.
+std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t);
+
+}  // namespace gearopt::io

@@ -1,0 +1,87 @@
+// Influence coefficients of a gear body's flank: the global (FE) part of the compliance seen by the
+// contact analysis, sampled consistently with the local Hertz term (reference.md §2).
+//
+// Load cases on the right flank of tooth 0 (the loaded tooth): a unit line load (1 N per mm of face
+// width) spread as a Hertz pressure of half-width a_ref around each of n sample points of the flank,
+// pressing along the inward normal; and unit point forces (x and y) at the tip corner. Readings: the
+// displacement of the reference points — the sample points moved by the reference depth d into the
+// tooth along the normal, and the tip corner moved by d along the tip normal — on tooth 0 and its
+// neighbours k = −K..K. The FE part is read at depth d and the analytic Hertz term δ(d) supplies the
+// compression between the surface and that depth, so the contact near field is not counted twice.
+//
+// Units: compliances in mm per (N/mm), i.e. mm² / N: divide by the face width for a total force.
+// Sign: "approach" = displacement along the inward normal (positive when pressed).
+#pragma once
+
+#include <gearopt/fem/gear_body.hpp>
+#include <gearopt/geometry/gear.hpp>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gearopt::fem {
+
+struct ComplianceSettings {
+    int samples = 36;                  ///< flank sample points from the form circle to the tip
+    double reference_depth_mm = 1.0;   ///< d
+    double load_half_width_mm = 0.25;  ///< a_ref of the FE load spread
+    int max_offset = 2;                ///< neighbours read on each side (≤ (teeth − 1)/2)
+    void validate(const std::string& where) const;
+};
+
+/// Flank compliance of one gear. Grid: `roll` (ξ of the samples, increasing, uniform in arc length).
+struct FlankCompliance {
+    std::string gear_name;
+    int z = 0;
+    int max_offset = 0;
+    double depth = 0, load_half_width = 0;
+    std::vector<double> roll;                 ///< n sample roll angles (right flank, tooth 0)
+    Eigen::Vector2d tip_corner{0, 0};         ///< tooth-0 frame [mm]
+    /// [k + K](i, j): approach at sample i of tooth k per unit normal load at sample j of tooth 0.
+    std::vector<Eigen::MatrixXd> nn;
+    /// [k + K](i, c): approach at sample i of tooth k per unit force along axis c at the tip corner of tooth 0.
+    std::vector<Eigen::MatrixXd> flank_from_tip;
+    /// [k + K](c, j): displacement component c (tooth-k frame) of the tip reference point of tooth k per
+    /// unit normal load at sample j of tooth 0.
+    std::vector<Eigen::MatrixXd> tip_from_flank;
+    /// [k + K]: tip displacement (tooth-k frame) per unit tip force (tooth-0 frame) on tooth 0.
+    std::vector<Eigen::Matrix2d> tip_from_tip;
+    // Diagnostics of the computation.
+    int dofs = 0, elements = 0;
+    double seconds = 0;
+    bool from_cache = false;
+
+    /// Approach at roll ξ_read of tooth k per unit normal load at roll ξ_load of tooth 0 (bicubic in the
+    /// sample grid). For k = 0 only ξ_read = ξ_load is meaningful (one contact per flank).
+    double normal(int k, double xi_read, double xi_load) const;
+    /// Approach at ξ_read of tooth k per unit tip-corner force `dir` (tooth-0 frame) on tooth 0.
+    double flank_per_tip(int k, double xi_read, const Eigen::Vector2d& dir) const;
+    /// Displacement of the tip reference point of tooth k along `dir_k` (tooth-k frame) per unit normal
+    /// load at ξ_load of tooth 0.
+    double tip_per_flank(int k, const Eigen::Vector2d& dir_k, double xi_load) const;
+    /// Tip displacement of tooth k along `dir_k` per unit tip force along `dir_0` on tooth 0.
+    double tip_per_tip(int k, const Eigen::Vector2d& dir_k, const Eigen::Vector2d& dir_0) const;
+    /// Whether ξ lies within the sampled range.
+    bool covers(double xi) const { return xi >= roll.front() - 1e-12 && xi <= roll.back() + 1e-12; }
+
+private:
+    double grid_coordinate(double xi) const;
+};
+
+/// Builds the FE model, factorizes it once (CHOLMOD) and computes the compliance. With `cache_dir`, the
+/// result is stored there keyed by a hash of everything it depends on; a matching, intact file is loaded
+/// instead (a stale or corrupt one is rebuilt).
+FlankCompliance compute_flank_compliance(const GearGeometry& gear, const GearMeshSettings& mesh,
+                                         const ComplianceSettings& settings,
+                                         const std::optional<std::string>& cache_dir = std::nullopt);
+
+/// The key (text) that identifies a compliance computation; its hash names the cache file.
+std::string compliance_cache_key(const GearGeometry& gear, const GearMeshSettings& mesh, const ComplianceSettings& s);
+
+/// Default cache folder: $GEAROPT_CACHE_DIR, else $XDG_CACHE_HOME/gearopt, else $HOME/.cache/gearopt.
+std::string default_cache_dir();
+
+}  // namespace gearopt::fem
