@@ -251,7 +251,7 @@ GenomeEvaluator::GenomeEvaluator(const BinaryEncoding& encoding, EvaluationRecor
 std::vector<Evaluation> GenomeEvaluator::evaluate(const std::vector<Genome>& genomes) {
     std::vector<Evaluation> out(genomes.size());
     std::vector<std::size_t> todo;            // indices evaluated exactly in this call
-    std::map<Genome, std::size_t> first_new;  // a new string repeated in this call is evaluated once
+    std::map<Genome, std::size_t, GenomeLess> first_new;  // a new string repeated in this call is evaluated once
     std::vector<std::vector<double>> points;
     std::vector<std::size_t> source(genomes.size(), SIZE_MAX);
     for (std::size_t i = 0; i < genomes.size(); ++i) {

@@ -10,6 +10,17 @@
 
 namespace gearopt::opt::detail {
 
+/// Strict weak order on strings for the caches (a plain loop: GCC 12 warns falsely on the memcmp of
+/// std::vector's operator<=> for byte vectors).
+struct GenomeLess {
+    bool operator()(const Genome& a, const Genome& b) const {
+        if (a.size() != b.size()) return a.size() < b.size();
+        for (std::size_t i = 0; i < a.size(); ++i)
+            if (a[i] != b[i]) return a[i] < b[i];
+        return false;
+    }
+};
+
 /// Online / offline performance (eqs. 19-20) in objective form; failed strings are not counted.
 class PerformanceTracker {
 public:
@@ -38,7 +49,7 @@ private:
     EvaluationRecorder& recorder_;
     bool use_cache_;
     unsigned threads_;
-    std::map<Genome, Evaluation> cache_;
+    std::map<Genome, Evaluation, GenomeLess> cache_;
     std::size_t cache_hits_ = 0;
 };
 

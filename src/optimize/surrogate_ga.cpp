@@ -1,0 +1,199 @@
+// Surrogate-assisted GA: Kriging prescreening of a bred pool, exact evaluation of the best ranked,
+// steady-state replacement (see surrogate_ga.hpp).
+#include "gearopt/optimize/surrogate_ga.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "gearopt/common/error.hpp"
+#include "ga_detail.hpp"
+
+namespace gearopt::opt {
+
+namespace {
+std::vector<double> average_ranks(std::span<const double> v) {
+    std::vector<std::size_t> idx(v.size());
+    std::iota(idx.begin(), idx.end(), std::size_t{0});
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+    std::vector<double> r(v.size());
+    for (std::size_t i = 0; i < idx.size();) {
+        std::size_t j = i;
+        while (j + 1 < idx.size() && v[idx[j + 1]] == v[idx[i]]) ++j;
+        for (std::size_t k = i; k <= j; ++k) r[idx[k]] = 0.5 * static_cast<double>(i + j) + 1.0;
+        i = j + 1;
+    }
+    return r;
+}
+}  // namespace
+
+std::string to_string(Infill infill) { return infill == Infill::mean ? "mean" : "lower_confidence_bound"; }
+
+void SurrogateGaOptions::validate(std::size_t dimension) const {
+    ga.validate(dimension);
+    kriging.validate();
+    const std::string w = "SurrogateGaOptions";
+    require(exact_per_generation >= 1 && exact_per_generation < ga.n_pop, w, "exact_per_generation",
+            exact_per_generation, "1 <= exact_per_generation <= n_pop - 1 (" + std::to_string(ga.n_pop - 1) + ")");
+    require(pool_size >= exact_per_generation, w, "pool_size", pool_size, "pool_size >= exact_per_generation");
+    require(std::isfinite(kappa) && kappa >= 0.0, w, "kappa", kappa, "kappa >= 0");
+    require(refit_period >= 1, w, "refit_period", refit_period, "refit_period >= 1");
+    require(initial_design_size >= ga.n_pop, w, "initial_design_size", initial_design_size,
+            "initial_design_size >= n_pop (" + std::to_string(ga.n_pop) + ")");
+}
+
+std::optional<double> spearman_correlation(std::span<const double> a, std::span<const double> b) {
+    require(a.size() == b.size(), "spearman_correlation", "b.size()", b.size(), "same size as a");
+    const std::size_t n = a.size();
+    if (n < 3) return std::nullopt;
+    const std::vector<double> ra = average_ranks(a), rb = average_ranks(b);
+    const double mean = 0.5 * static_cast<double>(n + 1);
+    double sab = 0.0, saa = 0.0, sbb = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        sab += (ra[i] - mean) * (rb[i] - mean);
+        saa += (ra[i] - mean) * (ra[i] - mean);
+        sbb += (rb[i] - mean) * (rb[i] - mean);
+    }
+    if (saa <= 0.0 || sbb <= 0.0) return std::nullopt;
+    return sab / std::sqrt(saa * sbb);
+}
+
+GaResult run_surrogate_ga(const Problem& problem, const SurrogateGaOptions& options) {
+    EvaluationRecorder recorder(problem);
+    return run_surrogate_ga(recorder, options);
+}
+
+GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions& options) {
+    const Problem& problem = recorder.problem();
+    validate_problem(problem);
+    const std::size_t d = problem.dimension();
+    options.validate(d);
+    const Bounds bounds = problem.bounds();
+    const BinaryEncoding encoding = BinaryEncoding::from_options(bounds, options.ga);
+    const std::size_t eval0 = recorder.evaluations(), fail0 = recorder.failures();
+    const std::size_t n_pop = options.ga.n_pop, k_exact = options.exact_per_generation;
+    Rng rng(options.ga.seed);
+    detail::GenomeEvaluator evaluator(encoding, recorder, true, options.ga.threads);
+    detail::PerformanceTracker tracker;
+
+    // Training data: every successful exact evaluation, chronological.
+    std::vector<std::vector<double>> train_x;
+    std::vector<double> train_y;
+    auto add_training = [&](const std::vector<Genome>& genomes, const std::vector<Evaluation>& es) {
+        for (std::size_t i = 0; i < genomes.size(); ++i)
+            if (es[i].ok && !(options.kriging.log_transform && es[i].value <= 0.0)) {
+                train_x.push_back(encoding.decode(genomes[i]));
+                train_y.push_back(es[i].value);
+            }
+    };
+
+    GaResult result;
+    // Initial design: random strings, exact; the best n_pop form the population.
+    std::vector<Genome> design = detail::random_population(options.initial_design_size, encoding.total_bits(), rng);
+    std::vector<Evaluation> design_evals = evaluator.evaluate(design);
+    add_training(design, design_evals);
+    std::vector<std::size_t> order(design.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return better(design_evals[a], design_evals[b]); });
+    std::vector<Genome> pop;
+    std::vector<Evaluation> evals;
+    for (std::size_t i = 0; i < n_pop; ++i) {
+        pop.push_back(design[order[i]]);
+        evals.push_back(design_evals[order[i]]);
+    }
+    tracker.add(evals);
+    result.history.push_back(detail::make_record(0, evals, tracker, recorder, eval0, fail0));
+
+    KrigingModel model(bounds, options.kriging);
+    for (std::size_t gen = 1; gen <= options.ga.n_iter; ++gen) {
+        SurrogateDiagnostics diag;
+        // 1. Model of all exact data (capped inside fit); length scales every refit_period generations.
+        diag.hyperparameters_refit = (gen - 1) % options.refit_period == 0;
+        bool model_ok = false;
+        if (train_y.size() >= 2) {
+            Eigen::MatrixXd X(static_cast<Eigen::Index>(train_y.size()), static_cast<Eigen::Index>(d));
+            for (std::size_t i = 0; i < train_y.size(); ++i)
+                for (std::size_t k = 0; k < d; ++k) X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = train_x[i][k];
+            const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(train_y.data(), static_cast<Eigen::Index>(train_y.size()));
+            try {
+                const KrigingFitReport& rep = model.fit(X, y, diag.hyperparameters_refit);
+                diag.training_points = rep.points_used;
+                diag.fit_seconds = rep.seconds;
+                model_ok = true;
+            } catch (const NumericalError&) {
+                model_ok = false;  // rank the pool in breeding order this generation
+            }
+        }
+        // 2. Pool: novel, distinct candidates bred by the GA operators from the (exact) population.
+        std::vector<Genome> pool;
+        std::set<Genome, detail::GenomeLess> in_pool;
+        for (int round = 0; round < 50 && pool.size() < options.pool_size; ++round)
+            for (Genome& g : breed(pop, evals, options.ga, rng)) {
+                if (pool.size() == options.pool_size) break;
+                if (evaluator.known(g) || in_pool.count(g)) continue;
+                in_pool.insert(g);
+                pool.push_back(std::move(g));
+            }
+        diag.novel_candidates = pool.size();
+        // 3. Rank by the infill criterion; the best k are evaluated exactly.
+        std::vector<double> score(pool.size(), 0.0), predicted(pool.size(), 0.0);
+        if (model_ok)
+            for (std::size_t i = 0; i < pool.size(); ++i) {
+                const KrigingPrediction p = model.predict(encoding.decode(pool[i]));
+                predicted[i] = model.to_objective(p.mean);
+                score[i] = options.infill == Infill::mean ? p.mean : p.mean - options.kappa * std::sqrt(p.variance);
+            }
+        std::vector<std::size_t> rank(pool.size());
+        std::iota(rank.begin(), rank.end(), std::size_t{0});
+        std::stable_sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
+        std::vector<Genome> chosen;
+        std::vector<double> chosen_pred;
+        for (std::size_t i = 0; i < std::min(k_exact, rank.size()); ++i) {
+            chosen.push_back(pool[rank[i]]);
+            chosen_pred.push_back(predicted[rank[i]]);
+        }
+        const std::vector<Evaluation> chosen_evals = evaluator.evaluate(chosen);
+        add_training(chosen, chosen_evals);
+        // 4. Surrogate error on the exact re-evaluations.
+        if (model_ok) {
+            std::vector<double> pr, ex;
+            for (std::size_t i = 0; i < chosen.size(); ++i)
+                if (chosen_evals[i].ok) {
+                    pr.push_back(chosen_pred[i]);
+                    ex.push_back(chosen_evals[i].value);
+                }
+            diag.compared = pr.size();
+            double s2 = 0.0;
+            for (std::size_t i = 0; i < pr.size(); ++i) s2 += (pr[i] - ex[i]) * (pr[i] - ex[i]);
+            diag.rmse = pr.empty() ? 0.0 : std::sqrt(s2 / static_cast<double>(pr.size()));
+            diag.spearman = spearman_correlation(pr, ex);
+        }
+        // 5. Steady-state replacement: the exact children replace the worst members (k < n_pop, so
+        //    the best old member, the elite, always survives).
+        std::vector<std::size_t> by_quality(n_pop);
+        std::iota(by_quality.begin(), by_quality.end(), std::size_t{0});
+        std::stable_sort(by_quality.begin(), by_quality.end(),
+                         [&](std::size_t a, std::size_t b) { return better(evals[a], evals[b]); });
+        for (std::size_t i = 0; i < chosen.size(); ++i) {
+            const std::size_t slot = by_quality[n_pop - 1 - i];
+            pop[slot] = chosen[i];
+            evals[slot] = chosen_evals[i];
+        }
+        tracker.add(evals);
+        GenerationRecord rec = detail::make_record(gen, evals, tracker, recorder, eval0, fail0);
+        rec.surrogate = diag;
+        result.history.push_back(std::move(rec));
+    }
+    detail::finish_result(result, recorder, eval0, fail0, evaluator.cache_hits());
+    const std::size_t b = detail::best_index(evals);
+    if (evals[b].ok) {
+        result.best_x = encoding.decode(pop[b]);
+        result.best_value = evals[b].value;
+    }
+    return result;
+}
+
+}  // namespace gearopt::opt
