@@ -176,8 +176,10 @@ Eigen::Vector3d element_stress(const Eigen::Matrix<double, 2, kNodesPerElement>&
 }
 
 ElementVector element_displacements(const Mesh& mesh, int element, const Eigen::VectorXd& u_full) {
-    require(u_full.size() == mesh.dof_count(), "element_displacements", "u_full.size()", u_full.size(),
-            "== mesh.dof_count() = " + std::to_string(mesh.dof_count()));
+    if (u_full.size() != mesh.dof_count()) {
+        throw input_error("element_displacements", "u_full.size()", u_full.size(),
+                          "== mesh.dof_count() = " + std::to_string(mesh.dof_count()));
+    }
     ElementVector u;
     const auto& nodes = mesh.elements.at(element);
     for (int a = 0; a < kNodesPerElement; ++a) {

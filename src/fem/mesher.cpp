@@ -227,9 +227,12 @@ WeldedMesh weld_meshes(const std::vector<Mesh>& blocks, double relative_toleranc
             for (int a = 0; a < kNodesPerElement; ++a) merged[a] = out.node_map[b].at(e[a]);
             std::array<int, kNodesPerElement> sorted = merged;
             std::sort(sorted.begin(), sorted.end());
-            require(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end(), "weld_meshes",
-                    "element " + std::to_string(out.mesh.elements.size()) + " (block " + std::to_string(b) + ")",
-                    "collapsed", "distinct nodes after welding");
+            if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+                throw input_error("weld_meshes",
+                                  "element " + std::to_string(out.mesh.elements.size()) + " (block " +
+                                      std::to_string(b) + ")",
+                                  "collapsed", "distinct nodes after welding");
+            }
             out.mesh.elements.push_back(merged);
         }
     }

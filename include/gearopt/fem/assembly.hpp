@@ -19,6 +19,15 @@ namespace gearopt::fem {
 /// place, so no triplet list is built. Throws NumericalError naming an element with det J <= 0.
 Eigen::SparseMatrix<double> assemble_stiffness(const Mesh& mesh, const PlaneStrainMaterial& material);
 
+class DofMap;  // dof_map.hpp
+
+/// The free-free block K_ff (map.free_size()², same storage) assembled directly, without the full
+/// K: equal to map.reduce_matrix(assemble_stiffness(mesh, material)) at half the memory traffic.
+/// Enough when every prescribed value is zero (a clamped bore); non-zero prescribed values need
+/// the full K for DofMap::reduce_load.
+Eigen::SparseMatrix<double> assemble_stiffness(const Mesh& mesh, const PlaneStrainMaterial& material,
+                                               const DofMap& map);
+
 /// Traction [MPa] at a boundary point `x` [mm] with outward unit normal `normal`.
 using TractionField = std::function<Eigen::Vector2d(const Eigen::Vector2d& x, const Eigen::Vector2d& normal)>;
 

@@ -1,6 +1,10 @@
 // Sparse Cholesky factorization of a symmetric positive-definite matrix by CHOLMOD (SuiteSparse),
 // owned by one RAII class. Two phases: construct (symbolic analysis with fill-reducing ordering,
 // then numeric factorization, once), then solve for any number of right-hand sides.
+// Ordering: from 4000 unknowns up, METIS nested dissection of the graph with the two dofs of a node
+// merged (about half the factorization flops of AMD on 2D elasticity); below, CHOLMOD's default.
+// Speed depends on the BLAS behind CHOLMOD's supernodal kernels: the reference BLAS is several
+// times slower than OpenBLAS (Debian: libopenblas0-serial or -pthread).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,11 +18,12 @@ class CholmodFactor {
 public:
     /// Factorizes the n × n matrix `a`; only its upper triangle is read (a full symmetric matrix is
     /// fine). Throws InputError if `a` is not square, NumericalError if it is not positive
-    /// definite: CHOLMOD meets a non-positive pivot (the message gives the column), or the pivot
-    /// ratio min/max of the factor's diagonal, squared, is below `min_pivot_ratio` (a matrix that is
-    /// singular in exact arithmetic, e.g. a stiffness without supports, often ends with tiny
-    /// positive pivots from rounding).
-    explicit CholmodFactor(const Eigen::SparseMatrix<double>& a, double min_pivot_ratio = 1e-14);
+    /// definite: CHOLMOD meets a non-positive pivot (the message gives the column), or
+    /// pivot_ratio() < `min_pivot_ratio`. A matrix singular in exact arithmetic (a stiffness with a
+    /// free rigid-body mode) often ends with tiny positive pivots from rounding instead: such
+    /// stiffnesses gave ratios of 4e-15..2e-14, supported bodies 1e-2 (a slender cantilever of
+    /// slenderness s goes down like s^-3), hence the default 1e-10.
+    explicit CholmodFactor(const Eigen::SparseMatrix<double>& a, double min_pivot_ratio = 1e-10);
     ~CholmodFactor();
     CholmodFactor(CholmodFactor&&) noexcept;
     CholmodFactor& operator=(CholmodFactor&&) noexcept;
@@ -32,9 +37,10 @@ public:
     /// threads may call solve on the same object at once.
     Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
 
-    /// (min diag L / max diag L)² — CHOLMOD's rough reciprocal condition estimate.
+    /// Smallest over largest pivot of A, (min diag L / max diag L)², a rough reciprocal condition
+    /// estimate (as cholmod_rcond).
     double pivot_ratio() const;
-    /// Number of nonzeros of the factor L (fill).
+    /// Number of nonzeros of the factor L (fill, from the symbolic analysis).
     double factor_nonzeros() const;
 
 private:

@@ -42,7 +42,7 @@ private:
     std::vector<int> cell_elements_;  // cell_elements_[cell_start_[c] .. cell_start_[c+1])
 };
 
-/// u(p) [mm] from a full displacement vector (size 2 × #nodes).
-Eigen::Vector2d interpolate(const PointWeights& at, const Eigen::VectorXd& u_full);
+/// u(p) [mm] from a full displacement vector (size 2 × #nodes; a column of a matrix is not copied).
+Eigen::Vector2d interpolate(const PointWeights& at, const Eigen::Ref<const Eigen::VectorXd>& u_full);
 
 }  // namespace gearopt::fem
