@@ -4,10 +4,18 @@
 
 #include "gearopt/common/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace gearopt::dyn {
+namespace {
+double logistic(double z) {
+    if (z > 50.0) return 1.0;
+    if (z < -50.0) return 0.0;
+    return 1.0 / (1.0 + std::exp(-z));
+}
+}  // namespace
 
 double FourierSeries::operator()(double theta) const {
     double k = mean;
@@ -73,10 +81,18 @@ void DimensionlessParameters::validate() const {
             "== kbar.size() = " + std::to_string(kbar.size()));
     for (double k : kbar) require(std::isfinite(k) && k >= 0, w, "kbar[j]", k, "finite and >= 0");
     for (double p : phase_rad) require(std::isfinite(p), w, "phase_rad[j]", p, "finite");
-    double sum = 0.0;
-    for (double k : kbar) sum += k;
-    // Σ k̄_j < 1 guarantees k̄(τ) > 0 for every phase (a sufficient, not necessary, condition).
-    require(sum < 1.0, w, "sum(kbar)", sum, "sum(kbar) < 1 (mesh stiffness must stay positive)");
+    // The mesh stiffness must stay positive over the whole mesh cycle: min of k̄ on a fine phase grid
+    // (64 points per harmonic resolves the series far beyond its oscillation scale).
+    const int n = 64 * static_cast<int>(kbar.size()) + 64;
+    double kmin = 1.0;
+    for (int i = 0; i < n; ++i) {
+        const double th = 2.0 * std::numbers::pi * i / n;
+        double k = 1.0;
+        for (std::size_t j = 0; j < kbar.size(); ++j)
+            k += kbar[j] * std::cos(static_cast<double>(j + 1) * th - phase_rad[j]);
+        kmin = std::min(kmin, k);
+    }
+    require(kmin > 0.0, w, "min of kbar(tau)", kmin, "mesh stiffness > 0 over the mesh cycle");
     require(std::isfinite(force) && force > 0, w, "force", force, "F > 0");
     require(damping_ratio >= 0 && damping_ratio < 1, w, "damping_ratio", damping_ratio, "0 <= zeta < 1");
     require(std::isfinite(lambda_bar) && lambda_bar > 0, w, "lambda_bar", lambda_bar, "lambda_bar > 0");
@@ -156,12 +172,13 @@ double GearDynamicModel::mesh_stiffness(double tau, double omega) const {
 }
 
 void GearDynamicModel::smoothed_force(double x, double k, double k_back, double& force, double& dforce_dx) const {
-    // ½(1 + tanh z) = 1/(1 + e^{−2z}) avoids the cancellation of 1 + tanh z for z ≪ 0.
+    // ½(1 + tanh z) = 1/(1 + e^{−2z}) avoids the cancellation of 1 + tanh z for z ≪ 0; beyond |2z| = 50
+    // it is 0 or 1 to double precision (and exp would overflow, which is slow).
     const double lb = p_.lambda_bar;
     const double u = x - 1.0;
     const double w = x + 1.0;
-    const double s1 = 1.0 / (1.0 + std::exp(-2.0 * lb * u));
-    const double s2 = 1.0 / (1.0 + std::exp(2.0 * lb * w));
+    const double s1 = logistic(2.0 * lb * u);
+    const double s2 = logistic(-2.0 * lb * w);
     const double f1 = u * s1;
     const double f2 = w * s2;
     const double df1 = s1 + 2.0 * lb * u * s1 * (1.0 - s1);
