@@ -77,7 +77,8 @@ if(GEAROPT_BUILD_TESTS)
       target_link_libraries(test_${stage} PRIVATE gearopt_lib Catch2::Catch2 gearopt_warnings)
       target_include_directories(test_${stage} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
       target_compile_definitions(test_${stage} PRIVATE
-        GEAROPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GEAROPT_BINARY="$<TARGET_FILE:gearopt>")
+        GEAROPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GEAROPT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+        GEAROPT_BINARY="$<TARGET_FILE:gearopt>")
       add_dependencies(test_${stage} gearopt)
       ParseAndAddCatchTests(test_${stage})
     endif()

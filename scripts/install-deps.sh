@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libnlopt-cxx-dev libsuitesparse-dev libfftw3-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
-  gnuplot-nox libopenblas0-serial
+  gnuplot-nox libopenblas0-pthread
   libpagmo-dev python3 python3-numpy python3-sklearn
 )
 

@@ -6,7 +6,7 @@
 // Since a ∝ sqrt(P), ds/dP = −s/(2P) and
 //   dδ/dP = (2/(πE)) { [(1−ν²) asinh s − ν(1+ν) h] − (s/2) [(1−ν²)/sqrt(1+s²) − ν(1+ν) h'(s)] },
 //   h'(s) = 1/((sqrt(1+s²) + s)² sqrt(1+s²)),
-// again free of cancellation; hypot keeps sqrt(1+s²) finite for the huge s of a vanishing load.
+// again free of cancellation; sqrt(1+s²) is kept finite for the huge s of a vanishing load.
 #include <gearopt/contact/hertz.hpp>
 
 #include <gearopt/common/error.hpp>
@@ -27,10 +27,13 @@ struct Bracket {
 };
 
 Bracket body_bracket(double s, double c1, double c2) {
-    const double root = std::hypot(1.0, s);
+    // sqrt(1+s²) without overflow for the huge s of a vanishing load (std::hypot is several times slower).
+    const double root = s < 1e150 ? std::sqrt(1.0 + s * s) : s;
     const double h = s / (root + s);
     const double dh = 1.0 / ((root + s) * (root + s) * root);
-    const double value = c1 * std::asinh(s) - c2 * h;
+    // asinh s = ln(s + sqrt(1+s²)), free of cancellation once s is not small; reuses `root`.
+    const double asinh_s = s > 0.5 ? std::log(s + root) : std::asinh(s);
+    const double value = c1 * asinh_s - c2 * h;
     return {value, value - 0.5 * s * (c1 / root - c2 * dh)};
 }
 
@@ -65,11 +68,14 @@ bool body_ok(const HertzBody& b) {
 
 }  // namespace
 
+bool hertz_contact_is_valid(const HertzContact& c) noexcept {
+    return std::isfinite(c.face_width) && c.face_width > 0 && body_ok(c.body1) && body_ok(c.body2) &&
+           (std::isfinite(c.body1.radius_of_curvature) || std::isfinite(c.body2.radius_of_curvature));
+}
+
 void validate_hertz_contact(const HertzContact& c, const std::string& where) {
     // Fast path first: this runs inside every load-sharing solve, and messages cost allocations.
-    if (std::isfinite(c.face_width) && c.face_width > 0 && body_ok(c.body1) && body_ok(c.body2) &&
-        (std::isfinite(c.body1.radius_of_curvature) || std::isfinite(c.body2.radius_of_curvature)))
-        return;
+    if (hertz_contact_is_valid(c)) return;
     require(std::isfinite(c.face_width) && c.face_width > 0, where, "face_width", c.face_width,
             "0 < b < inf [mm]");
     validate_body(c.body1, where, "body1");
@@ -107,9 +113,9 @@ LocalApproach hertz_approach(const HertzContact& c, double load) {
 }
 
 HertzLaw::HertzLaw(const HertzContact& c) {
-    validate_hertz_contact(c, "HertzContact");
+    if (!hertz_contact_is_valid(c)) validate_hertz_contact(c, "HertzContact");
     face_width_ = c.face_width;
-    width_per_root_ = width_per_root_load(c);
+    width_per_root_ = width_per_root_load(c) / std::sqrt(c.face_width);
     const auto body = [](const HertzBody& b) {
         const double nu = b.poisson_ratio;
         return Body{b.reference_depth, 2.0 / (std::numbers::pi * b.youngs_modulus), 1 - nu * nu, nu * (1 + nu)};
@@ -122,7 +128,8 @@ LocalApproach HertzLaw::operator()(double load) const {
     // Zero load: no compression, and the tangent of F ln(1/F) is vertical.
     if (!(load > 0)) return {0.0, kInf};
     const double p = load / face_width_;
-    const double a = width_per_root_ * std::sqrt(p);
+    // a from sqrt(F), not sqrt(P): P may underflow to 0 for a denormal F while a stays representable.
+    const double a = width_per_root_ * std::sqrt(load);
     const Bracket k1 = body_bracket(b1_.depth / a, b1_.c1, b1_.c2);
     const Bracket k2 = body_bracket(b2_.depth / a, b2_.c1, b2_.c2);
     return {p * (b1_.prefactor * k1.value + b2_.prefactor * k2.value),

@@ -256,7 +256,7 @@ double FlankCompliance::tip_per_tip(int k, const Eigen::Vector2d& dir_k, const E
 std::string compliance_cache_key(const GearGeometry& g, const GearMeshSettings& m, const ComplianceSettings& s) {
     std::ostringstream k;
     k.precision(17);
-    k << "z=" << g.z << " m=" << g.m << " alpha=" << g.alpha << " x=" << g.x << " ra=" << g.ra << " rf=" << g.rf
+    k << "model=" << kCacheMagic << " gearopt=" << GEAROPT_VERSION << " z=" << g.z << " m=" << g.m << " alpha=" << g.alpha << " x=" << g.x << " ra=" << g.ra << " rf=" << g.rf
       << " rin=" << g.r_inner << " h_a0=" << g.h_a0 << " rho=" << g.rho << " s=" << g.s << " E=" << g.E << " nu=" << g.nu
       << " | teeth=" << m.teeth << " across=" << m.across << " flank=" << m.flank << " fillet=" << m.fillet
       << " foot=" << m.foot << " root=" << m.root << " rim=" << m.rim << " grading=" << m.flank_grading
@@ -287,7 +287,6 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     }
 
     const GearBody body = build_gear_body(g, mesh_settings);
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "mesh", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     const Mesh& mesh = body.mesh;
     const int half = (body.teeth - 1) / 2;
     require(s.max_offset <= half, "compliance settings of the " + g.name, "fem.max_offset", s.max_offset,
@@ -311,9 +310,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     const PlaneStrainMaterial material{g.E, g.nu};
     const Eigen::SparseMatrix<double> K = assemble_stiffness(mesh, material);
     const DofMap dofs(mesh.dof_count(), clamp_nodes(body.bore_nodes));
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s assembled %.3f\n", g.name.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     const CholmodFactor factor(dofs.reduce_matrix(K));
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "factor", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 
     // Load cases: n distributed normal loads on tooth 0's right flank, then tip-corner x and y.
     const std::vector<BoundaryEdge> boundary = boundary_edges(mesh);
@@ -323,7 +320,6 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         return std::abs(polar_angle(p) - g.involute_half_angle(std::max(R, g.rb))) * R < 1e-7;
     };
     const std::vector<BoundaryEdge> flank_edges = edges_where(mesh, boundary, on_flank);
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "edges", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (flank_edges.empty()) throw NumericalError("gear mesh of the " + g.name + ": no boundary edge found on the loaded flank");
     Eigen::MatrixXd F = Eigen::MatrixXd::Zero(mesh.dof_count(), n + 2);
     std::vector<Eigen::Vector2d> points(n), normals(n);
@@ -353,15 +349,12 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         F.col(j) = f / along;
     }
     F(dof_index(body.tip_corner_node, 0), n) = 1.0;
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "loads", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     F(dof_index(body.tip_corner_node, 1), n + 1) = 1.0;
     const Eigen::MatrixXd U = dofs.expand(factor.solve(dofs.reduce_load(K, F)));
     if (!U.allFinite()) throw NumericalError("FE solve of the " + g.name + " returned non-finite displacements");
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "solve", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 
     // Readings at the reference points of teeth −K..K.
     const PointLocator locator(mesh);
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "locator", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     const Eigen::Vector2d tip_normal = involute_normal(g, g.ra);
     const Eigen::Vector2d tip_ref = c.tip_corner - s.reference_depth_mm * tip_normal;
     const int offsets = 2 * c.max_offset + 1;
@@ -392,8 +385,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         }
     }
     c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (cache_dir)
-    if (std::getenv("GEAROPT_PROFILE")) std::fprintf(stderr, "%s %s %.3f\n", g.name.c_str(), "read", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()); store_cache(cache_file(*cache_dir, key), key, c);
+    if (cache_dir) store_cache(cache_file(*cache_dir, key), key, c);
     return c;
 }
 

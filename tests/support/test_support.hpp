@@ -44,3 +44,22 @@ inline int run_gearopt(const std::string& args, std::string& output, const TempD
 }
 
 }  // namespace gearopt::test
+
+#include <gearopt/contact/ltca.hpp>
+#include <gearopt/io/config.hpp>
+
+namespace gearopt::test {
+
+/// FE compliance cache shared by the test processes of one build (CTest runs each case separately).
+inline std::string test_cache_dir() { return std::string(GEAROPT_BINARY_DIR) + "/test-cache"; }
+
+/// Evaluator settings of a case with the test cache; `refinement` scales the FE mesh.
+inline contact::EvaluatorSettings test_settings(const io::Case& c, double refinement = 1.0) {
+    contact::EvaluatorSettings s = io::read_evaluator_settings(c.config);
+    s.cache_dir = test_cache_dir();
+    s.use_cache = true;
+    s.mesh.refinement = refinement;
+    return s;
+}
+
+}  // namespace gearopt::test

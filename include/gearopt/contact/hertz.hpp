@@ -35,6 +35,9 @@ struct LocalApproach {
     double slope = 0;     ///< dδ/dF [mm/N] (+∞ at F = 0 for Hertz)
 };
 
+/// True if every field of `c` is in its documented range (no allocation; for hot paths).
+bool hertz_contact_is_valid(const HertzContact& c) noexcept;
+
 /// Throws InputError (naming `where`) unless every field of `c` is in its documented range.
 void validate_hertz_contact(const HertzContact& c, const std::string& where);
 
@@ -59,7 +62,7 @@ public:
 
 private:
     double face_width_;      // b [mm]
-    double width_per_root_;  // a / sqrt(P) [mm^1.5 N^-0.5]
+    double width_per_root_;  // a / sqrt(F) [mm N^-0.5]
     struct Body {
         double depth, prefactor, c1, c2;  // d; 2/(πE); 1−ν²; ν(1+ν)
     };

@@ -9,10 +9,11 @@
 // convex energy ½FᵀΛF + Σ ∫δ_i + gᵀF on {F ≥ 0, cᵀF = W}, Δ its multiplier, so the solution is unique.
 //
 // Method: primal active-set (each iterate is feasible, the energy decreases monotonically, so no
-// cycling): solve the equality problem on the working set by Newton (δ_i extended as an odd function to
-// F < 0, slope evaluated away from the F = 0 singularity, backtracking on the residual); if some load
-// of the minimiser is negative step back to the first blocking contact and release it, else add the
-// most penetrating inactive contact; stop when no inactive contact penetrates.
+// cycling): solve the equality problem on the working set by Newton (δ_i extended linearly to F < 0,
+// slope evaluated away from the F = 0 singularity, backtracking on the residual); if some load of the
+// minimiser is negative step back to the first blocking contact and release it, else add the most
+// penetrating inactive contact; stop when no inactive contact penetrates. The initial working set is
+// every contact that closes before the first one would under the whole load.
 #pragma once
 
 #include <gearopt/contact/hertz.hpp>
@@ -43,10 +44,10 @@ struct LoadSharingProblem {
 };
 
 struct LoadSharingOptions {
-    int max_iterations = 100;        ///< Newton steps over all working sets
-    double tolerance = 1e-13;        ///< relative residual of the equality problems
+    int max_iterations = 200;        ///< Newton steps over all working sets (typically 0–8)
+    double tolerance = 1e-14;        ///< residual of the equality problems, relative to the deflection Λ W
     /// Contacts opening by less than this fraction of the deflection scale (|g|max + Λ W) count as closed.
-    double gap_tolerance = 1e-12;
+    double gap_tolerance = 1e-14;
 };
 
 enum class LoadSharingStatus { not_computed, converged, max_iterations, failure };
