@@ -17,10 +17,14 @@ using CommandList = std::vector<Command>;
 
 Command register_geometry(CLI::App& app);
 Command register_ste(CLI::App& app);
+Command register_optimize(CLI::App& app);
+Command register_dynamics(CLI::App& app);
 
 inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_geometry(app));
     list.push_back(register_ste(app));
+    list.push_back(register_optimize(app));
+    list.push_back(register_dynamics(app));
 }
 
 }  // namespace gearopt::app

@@ -361,6 +361,7 @@ GaResult run_ga(EvaluationRecorder& recorder, const GaOptions& options) {
     std::vector<Evaluation> evals = evaluator.evaluate(pop);
     tracker.add(evals);
     result.history.push_back(detail::make_record(0, evals, tracker, recorder, eval0, fail0));
+    if (options.on_generation) options.on_generation(result.history.back());
     Genome best_genome = pop[detail::best_index(evals)];
     Evaluation best_eval = evals[detail::best_index(evals)];
 
@@ -375,6 +376,7 @@ GaResult run_ga(EvaluationRecorder& recorder, const GaOptions& options) {
         evals = std::move(child_evals);
         tracker.add(evals);
         result.history.push_back(detail::make_record(gen, evals, tracker, recorder, eval0, fail0));
+        if (options.on_generation) options.on_generation(result.history.back());
         const std::size_t nb = detail::best_index(evals);
         if (better(evals[nb], best_eval)) {
             best_eval = evals[nb];

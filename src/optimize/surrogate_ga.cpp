@@ -106,6 +106,7 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions
     }
     tracker.add(evals);
     result.history.push_back(detail::make_record(0, evals, tracker, recorder, eval0, fail0));
+    if (options.ga.on_generation) options.ga.on_generation(result.history.back());
 
     KrigingModel model(bounds, options.kriging);
     for (std::size_t gen = 1; gen <= options.ga.n_iter; ++gen) {
@@ -186,6 +187,7 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions
         GenerationRecord rec = detail::make_record(gen, evals, tracker, recorder, eval0, fail0);
         rec.surrogate = diag;
         result.history.push_back(std::move(rec));
+        if (options.ga.on_generation) options.ga.on_generation(result.history.back());
     }
     detail::finish_result(result, recorder, eval0, fail0, evaluator.cache_hits());
     const std::size_t b = detail::best_index(evals);

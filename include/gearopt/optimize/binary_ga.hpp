@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -62,6 +63,8 @@ struct GaOptions {
     /// Reuse the exact value of a string already evaluated in this run (the objective is
     /// deterministic, so the GA's trajectory is unchanged; only exact calls are saved).
     bool cache_evaluations = true;
+    /// Called with each generation's record as soon as it is complete (progress reports); optional.
+    std::function<void(const struct GenerationRecord&)> on_generation;
 
     /// Throws InputError "GaOptions: KEY = VALUE violates RULE" for the first violated rule.
     void validate(std::size_t dimension) const;

@@ -1,0 +1,33 @@
+// The [optimizer], [surrogate] and [polish] sections of a case file (gearopt optimize).
+#pragma once
+
+#include <gearopt/geometry/relief.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/optimize/binary_ga.hpp>
+#include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/optimize/polish.hpp>
+#include <gearopt/optimize/surrogate_ga.hpp>
+
+#include <string>
+
+namespace gearopt::io {
+
+enum class Strategy { ga, surrogate };
+std::string to_string(Strategy s);
+
+struct OptimizeSettings {
+    Strategy strategy = Strategy::surrogate;   ///< default for a config without [optimizer]
+    bool polish = true;
+    opt::GearObjective objective = opt::GearObjective::peak_to_peak;
+    ReliefShape shape = ReliefShape::linear;
+    double max_magnitude_um = 40.0;
+    opt::GaOptions ga;                          ///< the paper's GA (also the surrogate GA's operators)
+    opt::SurrogateGaOptions surrogate;          ///< its .ga is copied from `ga` when read
+    opt::PolishOptions polish_options;
+};
+
+/// Reads and validates the sections; absent keys keep their defaults. Errors name the file, key,
+/// value and rule (InputError).
+OptimizeSettings read_optimize_settings(const CaseConfig& config);
+
+}  // namespace gearopt::io

@@ -1,0 +1,59 @@
+// The design problem of the paper (§3–4, Table 1): 8 relief parameters of a gear pair, the objective
+// evaluated by the exact LTCA evaluator.
+//
+// Parameters (problem order = the paper's Fig. 3): pinion tip start roll [deg], pinion tip magnitude
+// [µm], pinion root start roll [deg], pinion root magnitude [µm], then the same four for the gear.
+// Ranges (Table 1, from the geometry): tip start from the operating pitch point to the tip, root start
+// from the start of active profile to the operating pitch point, magnitudes 0..40 µm (configurable).
+// Objectives: the STE peak-to-peak, or the paper's average of the first seven STE harmonics [µm].
+// An evaluation whose load sharing does not converge is a failure (std::nullopt), never a number.
+#pragma once
+
+#include <gearopt/contact/ltca.hpp>
+#include <gearopt/optimize/problem.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gearopt::opt {
+
+enum class GearObjective { peak_to_peak, harmonics };
+std::string to_string(GearObjective o);
+
+class GearReliefProblem : public Problem {
+public:
+    GearReliefProblem(std::shared_ptr<const contact::MeshModel> model, ReliefShape shape, GearObjective objective,
+                      double torque_Nmm, double max_magnitude_um = 40.0);
+
+    std::size_t dimension() const override { return 8; }
+    Bounds bounds() const override { return bounds_; }
+    std::optional<double> evaluate(std::span<const double> x) const override;
+    std::string name() const override { return "gear relief (" + to_string(objective_) + ")"; }
+
+    /// The relief design of parameter vector `x` (8 values, problem units).
+    ReliefDesign design(std::span<const double> x) const;
+    /// Parameter vector of `d`.
+    std::vector<double> parameters(const ReliefDesign& d) const;
+    /// Objective of an evaluation (µm).
+    double objective_of(const contact::SteEvaluation& e) const;
+
+    const contact::MeshModel& model() const { return *model_; }
+    GearObjective objective() const { return objective_; }
+    ReliefShape shape() const { return shape_; }
+    double torque() const { return torque_; }
+    static const std::vector<std::string>& parameter_names();
+    /// Bits per variable of the paper's coding: 11 per roll angle, 6 per magnitude (68 bits).
+    static std::vector<unsigned> paper_bits();
+    /// String order keeping the correlated groups apart (see gear_problem.cpp).
+    static std::vector<std::size_t> paper_string_order();
+
+private:
+    std::shared_ptr<const contact::MeshModel> model_;
+    ReliefShape shape_;
+    GearObjective objective_;
+    double torque_;
+    Bounds bounds_;
+};
+
+}  // namespace gearopt::opt

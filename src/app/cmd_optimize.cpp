@@ -1,0 +1,225 @@
+// `gearopt optimize CONFIG [--strategy ga|surrogate] [--polish|--no-polish] [--seed N] [--out DIR]`:
+// the paper's GA or the Kriging-prescreened GA on the 8 relief parameters, then an NLopt polish; every
+// reported value is an exact evaluation ("certified"). Writes result.json, history.csv and SVG plots.
+#include "commands.hpp"
+
+#include <gearopt/contact/ltca.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/io/optimize_config.hpp>
+#include <gearopt/io/output.hpp>
+#include <gearopt/io/plot.hpp>
+#include <gearopt/io/report.hpp>
+#include <gearopt/optimize/binary_ga.hpp>
+#include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/optimize/polish.hpp>
+#include <gearopt/optimize/surrogate_ga.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+
+namespace gearopt::app {
+
+namespace {
+struct OptimizeOptions {
+    std::string config;
+    std::optional<std::string> strategy, out;
+    bool polish_on = false, polish_off = false;
+    std::optional<long long> seed;
+    std::optional<int> threads;
+};
+
+std::string table5(const ReliefDesign& d, const PairGeometry& g) {
+    constexpr double deg = 180.0 / std::numbers::pi;
+    std::string s = "  Optimal profile modifications (" + std::string(to_string(d.shape)) + ", the paper's Table 5 form)\n";
+    s += "           alpha_ts [deg]  mag_t [um]  alpha_rs [deg]  mag_r [um]  alpha_re [deg]\n";
+    char b[200];
+    for (int k = 0; k < 2; ++k) {
+        const FlankRelief& f = k == 0 ? d.pinion : d.gear;
+        std::snprintf(b, sizeof b, "  %-8s %14.4f %11.3f %15.4f %11.3f %15.4f\n", k == 0 ? "pinion" : "gear",
+                      f.tip_start_roll * deg, f.tip_mag_um, f.root_start_roll * deg, f.root_mag_um,
+                      (k == 0 ? g.roll1.sap : g.roll2.sap) * deg);
+        s += b;
+    }
+    return s;
+}
+
+int run_optimize(const OptimizeOptions& o) {
+    const auto t_start = std::chrono::steady_clock::now();
+    const io::Case c = io::load_case(o.config);
+    require_analysable(c.geometry, o.config);
+    const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
+    io::OptimizeSettings s = io::read_optimize_settings(c.config);
+    if (o.strategy) {
+        require(*o.strategy == "ga" || *o.strategy == "surrogate", "--strategy", "STRATEGY", *o.strategy,
+                "the rule: must be ga or surrogate");
+        s.strategy = *o.strategy == "ga" ? io::Strategy::ga : io::Strategy::surrogate;
+    }
+    require(!(o.polish_on && o.polish_off), "--polish/--no-polish", "both", "given", "the rule: choose one");
+    if (o.polish_on) s.polish = true;
+    if (o.polish_off) s.polish = false;
+    if (o.seed) {
+        require(*o.seed >= 0, "--seed", "N", *o.seed, "the rule: seed >= 0");
+        s.ga.seed = static_cast<std::uint64_t>(*o.seed);
+    }
+    if (o.threads) {
+        require(*o.threads >= 0 && *o.threads <= 256, "--threads", "N", *o.threads, "the rule: 0 <= threads <= 256");
+        s.ga.threads = static_cast<unsigned>(*o.threads);
+    }
+    s.surrogate.ga = s.ga;
+    for (const auto& w : c.geometry.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    io::OutputDir out = io::OutputDir::create(o.out, "optimize");
+
+    std::cerr << "gearopt optimize: flank compliance of both gears (FE)...\n";
+    const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, es);
+    const double torque = c.config.pair.torque_Nmm;
+    const opt::GearReliefProblem problem(build.model, s.shape, s.objective, torque, s.max_magnitude_um);
+    const contact::MeshModel& model = *build.model;
+
+    // Baseline: the unmodified pair (one exact evaluation).
+    const ReliefDesign baseline_design = no_relief(c.geometry);
+    const contact::SteEvaluation baseline = model.evaluate(baseline_design, torque);
+    if (!baseline.ok()) throw NumericalError("the unmodified pair's load sharing did not converge");
+    const contact::SteSummary base_sum = contact::summarize(model, baseline);
+
+    // Progress: one line per generation on stderr.
+    s.ga.on_generation = [&](const opt::GenerationRecord& r) {
+        std::fprintf(stderr, "gen %4zu  best %9.4f um  exact evals %5zu", r.generation, r.best, r.evaluations);
+        if (r.surrogate && r.surrogate->compared > 0) std::fprintf(stderr, "  surrogate rmse %7.3f um", r.surrogate->rmse);
+        if (r.surrogate && r.surrogate->spearman) std::fprintf(stderr, "  rank corr %5.2f", *r.surrogate->spearman);
+        std::fprintf(stderr, "  %7.2f s\n", r.seconds);
+    };
+    s.surrogate.ga = s.ga;
+    std::cerr << "gearopt optimize: " << io::to_string(s.strategy) << " GA, objective " << opt::to_string(s.objective)
+              << ", baseline p-p " << base_sum.peak_to_peak_um << " um\n";
+    opt::EvaluationRecorder recorder(problem);
+    const opt::GaResult ga = s.strategy == io::Strategy::ga ? opt::run_ga(recorder, s.ga) : opt::run_surrogate_ga(recorder, s.surrogate);
+    if (ga.status != opt::RunStatus::completed || ga.best_x.empty())
+        throw NumericalError("the GA found no design whose evaluation succeeded (" + opt::to_string(ga.status) + ")");
+    std::vector<double> best_x = ga.best_x;
+    double best = ga.best_value;
+    opt::PolishResult pol;
+    if (s.polish) {
+        std::cerr << "gearopt optimize: NLopt " << opt::to_string(s.polish_options.algorithm) << " polish from the GA champion...\n";
+        pol = opt::polish(recorder, ga.best_x, s.polish_options);
+        if (pol.best_value < best) best = pol.best_value, best_x = pol.best_x;
+    }
+    const ReliefDesign design = problem.design(best_x);
+    validate_relief(design, c.geometry, "optimum");
+    // Certification: the reported curve and values come from an exact evaluation of the reported design.
+    const contact::SteEvaluation final_e = model.evaluate(design, torque);
+    if (!final_e.ok()) throw NumericalError("the optimum's load sharing did not converge on re-evaluation");
+    const contact::SteSummary fin = contact::summarize(model, final_e);
+    const double objective_value = problem.objective_of(final_e);
+    if (objective_value != best)
+        throw NumericalError("certification failed: re-evaluation gave " + io::num(objective_value, 17) + " instead of " +
+                             io::num(best, 17));
+    std::size_t predictions = 0;
+    for (const auto& h : ga.history)
+        if (h.surrogate) predictions += h.surrogate->novel_candidates;
+    const std::size_t exact = recorder.evaluations() + 2;  // + baseline and final re-evaluation
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    const double reduction = 100.0 * (1.0 - fin.peak_to_peak_um / base_sum.peak_to_peak_um);
+
+    std::cout << "gearopt optimize: " << io::to_string(s.strategy) << " GA" << (s.polish ? " + polish" : "") << ", seed "
+              << s.ga.seed << "\n\n"
+              << table5(design, c.geometry) << "\n";
+    char b[300];
+    std::snprintf(b, sizeof b,
+                  "  STE peak to peak (the paper's Table 4 form)\n           unmodified   optimized   reduction\n"
+                  "  p-p [um] %10.4f %11.4f %10.2f %%\n\n",
+                  base_sum.peak_to_peak_um, fin.peak_to_peak_um, reduction);
+    std::cout << b;
+    std::snprintf(b, sizeof b, "  objective %s = %.6f um; %zu exact evaluations (polish %zu), %zu surrogate predictions, %.1f s\n",
+                  opt::to_string(s.objective).c_str(), objective_value, exact, pol.evaluations, predictions, wall);
+    std::cout << b;
+
+    nlohmann::json j;
+    j["relief"] = io::relief_json(design, c.geometry);
+    j["objective"] = {{"name", opt::to_string(s.objective)}, {"value", objective_value}};
+    j["ste_peak_to_peak_um"] = fin.peak_to_peak_um;
+    j["ste_mean_um"] = fin.mean_um;
+    j["harmonic_objective_um"] = fin.harmonic_objective_um;
+    j["baseline_peak_to_peak_um"] = base_sum.peak_to_peak_um;
+    j["reduction_percent"] = reduction;
+    j["exact_evaluations"] = static_cast<long long>(exact);
+    j["failed_evaluations"] = static_cast<long long>(recorder.failures());
+    j["surrogate_predictions"] = static_cast<long long>(predictions);
+    j["wall_time_s"] = wall;
+    j["compliance_s"] = build.compliance_seconds;
+    j["seed"] = static_cast<long long>(s.ga.seed);
+    j["strategy"] = io::to_string(s.strategy);
+    j["polish"] = {{"used", s.polish},
+                   {"algorithm", s.polish ? opt::to_string(s.polish_options.algorithm) : ""},
+                   {"evaluations", static_cast<long long>(pol.evaluations)},
+                   {"improvement_um", s.polish ? std::max(0.0, ga.best_value - best) : 0.0},
+                   {"stop_reason", s.polish ? pol.stop_reason : "not used"}};
+    j["ga"] = {{"best_um", ga.best_value}, {"evaluations", static_cast<long long>(ga.evaluations)},
+               {"generations", static_cast<long long>(ga.history.size())}};
+    j["parameters"] = nlohmann::json::object();
+    for (size_t i = 0; i < best_x.size(); ++i) j["parameters"][opt::GearReliefProblem::parameter_names()[i]] = best_x[i];
+    j["certified"] = true;
+    j["config"] = o.config;
+    j["torque_Nmm"] = torque;
+    j["geometry"] = io::geometry_json(c.geometry);
+    io::write_text(out.file("result.json"), j.dump(2) + "\n");
+
+    io::CsvTable hist{{"generation", "best_um", "mean_um", "online_um", "offline_um", "exact_evaluations",
+                       "surrogate_predictions", "surrogate_rmse_um", "surrogate_rank_correlation", "wall_time_s"}, {}};
+    std::size_t cum_pred = 0;
+    for (const auto& h : ga.history) {
+        if (h.surrogate) cum_pred += h.surrogate->novel_candidates;
+        hist.add({std::to_string(h.generation), io::num(h.best), io::num(h.mean), io::num(h.online), io::num(h.offline),
+                  std::to_string(h.evaluations), std::to_string(cum_pred),
+                  h.surrogate && h.surrogate->compared ? io::num(h.surrogate->rmse) : "",
+                  h.surrogate && h.surrogate->spearman ? io::num(*h.surrogate->spearman) : "", io::num(h.seconds)});
+    }
+    io::write_text(out.file("history.csv"), hist.str());
+
+    io::PlotSpec conv{"Convergence", "exact evaluations", "best exact objective so far [um]", {}, false, false, true, "", 900, 500};
+    io::Series tr{"best so far", {}, {}, "lines lw 2"};
+    for (const auto& t : recorder.trace())
+        if (std::isfinite(t.best_so_far)) tr.x.push_back(double(t.evaluation)), tr.y.push_back(t.best_so_far);
+    conv.series.push_back(tr);
+    io::write_plot(out.file("convergence"), conv);
+
+    constexpr double deg = 180.0 / std::numbers::pi;
+    io::PlotSpec ste{"STE before and after", "pinion roll angle [deg]", "STE [um]", {}, false, false, false, "", 900, 500};
+    io::Series before{"unmodified (p-p " + io::num(base_sum.peak_to_peak_um, 4) + " um)", {}, {}, "lines lw 2"},
+        after{"optimized (p-p " + io::num(fin.peak_to_peak_um, 4) + " um)", {}, {}, "lines lw 2"};
+    for (size_t i = 0; i < final_e.positions.size(); ++i) {
+        const double x = model.pinion_roll(static_cast<int>(i)) * deg;
+        before.x.push_back(x), before.y.push_back(baseline.positions[i].ste_um);
+        after.x.push_back(x), after.y.push_back(final_e.positions[i].ste_um);
+    }
+    ste.series = {before, after};
+    io::write_plot(out.file("ste_before_after"), ste);
+
+    io::PlotSpec kp{"K-chart of the optimum", "roll angle [deg]", "deviation from the involute [um]", {}, false, false, false, "", 900, 500};
+    kp.series = {{"pinion", {}, {}, "lines lw 2"}, {"gear", {}, {}, "lines lw 2"}};
+    for (const auto& p : kchart(design, c.geometry)) kp.series[p.gear_index].x.push_back(p.roll_deg), kp.series[p.gear_index].y.push_back(-p.relief_um);
+    io::write_plot(out.file("kchart"), kp);
+
+    const auto dir = out.commit();
+    std::cout << "\nwrote " << dir.string() << "/{result.json, history.csv, convergence.svg, ste_before_after.svg, kchart.svg}\n";
+    return 0;
+}
+}  // namespace
+
+Command register_optimize(CLI::App& app) {
+    auto o = std::make_shared<OptimizeOptions>();
+    auto* sub = app.add_subcommand("optimize", "Optimise tip and root relief (paper's GA or Kriging-prescreened GA, NLopt polish)");
+    sub->add_option("config", o->config, "case file (TOML) with optional [optimizer], [surrogate], [polish] sections")->required();
+    sub->add_option("--strategy", o->strategy,
+                    "ga: the paper's GA, every string evaluated exactly; surrogate: offspring prescreened by Kriging, "
+                    "only the best evaluated exactly (default: [optimizer] strategy, else surrogate)");
+    sub->add_flag("--polish", o->polish_on, "run the NLopt local polish from the GA champion (default: [optimizer] polish, else on)");
+    sub->add_flag("--no-polish", o->polish_off, "skip the polish");
+    sub->add_option("--seed", o->seed, "random seed of the GA (default: [optimizer] seed, else 1)");
+    sub->add_option("--threads", o->threads, "threads for exact evaluations of a population (0 = all cores); results do not depend on it");
+    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    return {sub, [o] { return run_optimize(*o); }};
+}
+
+}  // namespace gearopt::app

@@ -1,0 +1,107 @@
+// [optimizer], [surrogate], [polish] sections (see the header).
+#include <gearopt/io/optimize_config.hpp>
+
+#include <gearopt/common/error.hpp>
+
+namespace gearopt::io {
+
+std::string to_string(Strategy s) { return s == Strategy::ga ? "ga" : "surrogate"; }
+
+namespace {
+auto probability = [](double v) { return v >= 0 && v <= 1; };
+
+/// Runs an options struct's own validate() and re-labels its message with the file.
+template <class F>
+void backstop(const std::string& file, F&& validate) {
+    try {
+        validate();
+    } catch (const InputError& e) {
+        throw InputError(file + ": " + e.what());
+    }
+}
+}  // namespace
+
+OptimizeSettings read_optimize_settings(const CaseConfig& config) {
+    OptimizeSettings s;
+    const std::string& f = config.path;
+    s.ga.bits_per_variable = opt::GearReliefProblem::paper_bits();
+    s.ga.string_order = opt::GearReliefProblem::paper_string_order();
+    // Surrogate defaults sized for the default run: 100 + 9 × 100 exact evaluations, then a polish of
+    // at most 300 (≤ 1300 in all with the baseline and the final curve).
+    s.surrogate.exact_per_generation = 9;
+    s.surrogate.initial_design_size = 100;
+    s.polish_options.max_evaluations = 298;
+    s.polish_options.initial_step = 0.1;
+    if (config.relief.given) s.shape = config.relief.shape;
+
+    if (const toml::table* t = config.document["optimizer"].as_table()) {
+        TableReader r(f, *t, "optimizer");
+        s.strategy = r.string_or("strategy", "surrogate", {"ga", "surrogate"}) == "ga" ? Strategy::ga : Strategy::surrogate;
+        s.polish = r.boolean_or("polish", true);
+        s.objective = r.string_or("objective", "peak_to_peak", {"peak_to_peak", "harmonics"}) == "peak_to_peak"
+                          ? opt::GearObjective::peak_to_peak
+                          : opt::GearObjective::harmonics;
+        s.shape = r.string_or("relief_type", to_string(s.shape), {"linear", "parabolic"}) == "linear" ? ReliefShape::linear
+                                                                                                       : ReliefShape::parabolic;
+        s.max_magnitude_um = r.number_or("max_magnitude_um", 40.0, [](double v) { return v > 0 && v <= 500; },
+                                         "0 < max_magnitude_um <= 500");
+        s.ga.n_pop = static_cast<std::size_t>(r.integer_or("population", 50, [](long long v) { return v >= 4 && v % 2 == 0 && v <= 100000; },
+                                                           "an even population of at least 4 strings"));
+        s.ga.n_iter = static_cast<std::size_t>(r.integer_or("iterations", 100, [](long long v) { return v >= 1 && v <= 100000; },
+                                                            "1 <= iterations <= 100000"));
+        s.ga.p_c = r.number_or("crossover_probability", 0.6, probability, "0 <= p_c <= 1");
+        s.ga.p_m = r.number_or("mutation_probability", 0.033, probability, "0 <= p_m <= 1");
+        s.ga.c_mult = r.number_or("c_mult", 1.5, [](double v) { return v > 1 && v <= 100; }, "1 < c_mult <= 100");
+        s.ga.code = r.string_or("code", "standard", {"standard", "gray"}) == "gray" ? opt::BinaryCode::gray : opt::BinaryCode::standard;
+        const long long angle_bits = r.integer_or("roll_angle_bits", 11, [](long long v) { return v >= 1 && v <= 30; }, "1 <= bits <= 30");
+        const long long mag_bits = r.integer_or("magnitude_bits", 6, [](long long v) { return v >= 1 && v <= 30; }, "1 <= bits <= 30");
+        const auto a = static_cast<unsigned>(angle_bits), m = static_cast<unsigned>(mag_bits);
+        s.ga.bits_per_variable = {a, m, a, m, a, m, a, m};
+        s.ga.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, [](long long v) { return v >= 0; }, "seed >= 0"));
+        s.ga.threads = static_cast<unsigned>(r.integer_or("threads", 0, [](long long v) { return v >= 0 && v <= 256; }, "0 <= threads <= 256 (0 = all cores)"));
+        r.finish();
+    }
+    if (const toml::table* t = config.document["surrogate"].as_table()) {
+        TableReader r(f, *t, "surrogate");
+        s.surrogate.pool_size = static_cast<std::size_t>(r.integer_or("pool_size", 200, [](long long v) { return v >= 1 && v <= 100000; }, "1 <= pool_size <= 100000"));
+        s.surrogate.exact_per_generation = static_cast<std::size_t>(
+            r.integer_or("exact_per_generation", 9, [](long long v) { return v >= 1; }, "exact_per_generation >= 1"));
+        s.surrogate.infill = r.string_or("infill", "mean", {"mean", "lower_confidence_bound"}) == "mean" ? opt::Infill::mean
+                                                                                                        : opt::Infill::lower_confidence_bound;
+        s.surrogate.kappa = r.number_or("kappa", 1.0, [](double v) { return v >= 0 && v <= 10; }, "0 <= kappa <= 10");
+        s.surrogate.refit_period = static_cast<std::size_t>(r.integer_or("refit_period", 5, [](long long v) { return v >= 1; }, "refit_period >= 1"));
+        s.surrogate.initial_design_size = static_cast<std::size_t>(
+            r.integer_or("initial_design", 100, [](long long v) { return v >= 4; }, "initial_design >= 4"));
+        s.surrogate.kriging.max_points = static_cast<std::size_t>(
+            r.integer_or("training_cap", 300, [](long long v) { return v >= 10 && v <= 5000; }, "10 <= training_cap <= 5000"));
+        s.surrogate.kriging.correlation =
+            r.string_or("correlation", "matern52", {"matern52", "gaussian"}) == "gaussian" ? opt::Correlation::gaussian : opt::Correlation::matern52;
+        s.surrogate.kriging.log_transform = r.boolean_or("log_transform", false);
+        r.finish();
+    }
+    if (const toml::table* t = config.document["polish"].as_table()) {
+        TableReader r(f, *t, "polish");
+        const std::string a = r.string_or("algorithm", "bobyqa", {"bobyqa", "sbplx", "nelder_mead"});
+        s.polish_options.algorithm = a == "bobyqa" ? opt::LocalAlgorithm::bobyqa
+                                     : a == "sbplx" ? opt::LocalAlgorithm::sbplx
+                                                    : opt::LocalAlgorithm::nelder_mead;
+        s.polish_options.max_evaluations = static_cast<std::size_t>(
+            r.integer_or("max_evaluations", 298, [](long long v) { return v >= 2 && v <= 1000000; }, "2 <= max_evaluations <= 1e6"));
+        s.polish_options.initial_step = r.number_or("initial_step", 0.1, [](double v) { return v > 0 && v <= 0.5; },
+                                                    "0 < initial_step <= 0.5 (scaled units)");
+        r.finish();
+    }
+    s.surrogate.ga = s.ga;
+    require(s.surrogate.exact_per_generation <= s.ga.n_pop - 1, f, "surrogate.exact_per_generation",
+            s.surrogate.exact_per_generation, "the rule: at most population − 1 = " + std::to_string(s.ga.n_pop - 1));
+    require(s.surrogate.pool_size >= s.surrogate.exact_per_generation, f, "surrogate.pool_size", s.surrogate.pool_size,
+            "the rule: pool_size >= exact_per_generation");
+    require(s.surrogate.initial_design_size >= s.ga.n_pop, f, "surrogate.initial_design", s.surrogate.initial_design_size,
+            "the rule: initial_design >= population");
+    backstop(f, [&] { s.ga.validate(8); });
+    backstop(f, [&] { s.surrogate.validate(8); });
+    backstop(f, [&] { s.polish_options.validate(); });
+    return s;
+}
+
+}  // namespace gearopt::io

@@ -1,0 +1,84 @@
+// The 8-parameter relief design problem (see the header).
+#include <gearopt/optimize/gear_problem.hpp>
+
+#include <gearopt/common/error.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace gearopt::opt {
+
+namespace {
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+}  // namespace
+
+std::string to_string(GearObjective o) { return o == GearObjective::peak_to_peak ? "peak_to_peak" : "harmonics"; }
+
+GearReliefProblem::GearReliefProblem(std::shared_ptr<const contact::MeshModel> model, ReliefShape shape,
+                                     GearObjective objective, double torque_Nmm, double max_magnitude_um)
+    : model_(std::move(model)), shape_(shape), objective_(objective), torque_(torque_Nmm) {
+    require(max_magnitude_um > 0 && max_magnitude_um <= 500, "optimizer", "max_magnitude_um", max_magnitude_um,
+            "the rule: 0 < magnitude <= 500 um");
+    if (objective_ == GearObjective::harmonics && model_->positions().size() < 15)
+        throw input_error("optimizer", "contact.positions", model_->positions().size(),
+                          "the rule: the harmonic objective needs at least 15 positions (7 harmonics)");
+    const PairGeometry& g = model_->geometry();
+    for (const RollAngles* ra : {&g.roll1, &g.roll2}) {
+        bounds_.lower.insert(bounds_.lower.end(), {ra->pitch * kRadToDeg, 0.0, ra->sap * kRadToDeg, 0.0});
+        bounds_.upper.insert(bounds_.upper.end(),
+                             {ra->tip * kRadToDeg, max_magnitude_um, ra->pitch * kRadToDeg, max_magnitude_um});
+    }
+}
+
+const std::vector<std::string>& GearReliefProblem::parameter_names() {
+    static const std::vector<std::string> n{"pinion.tip_start_roll_deg", "pinion.tip_mag_um", "pinion.root_start_roll_deg",
+                                            "pinion.root_mag_um",        "gear.tip_start_roll_deg", "gear.tip_mag_um",
+                                            "gear.root_start_roll_deg",  "gear.root_mag_um"};
+    return n;
+}
+
+std::vector<unsigned> GearReliefProblem::paper_bits() { return {11, 6, 11, 6, 11, 6, 11, 6}; }
+
+std::vector<std::size_t> GearReliefProblem::paper_string_order() {
+    // Correlated groups act at the same end of the path of contact: the pinion tip with the gear root
+    // (recess), the pinion root with the gear tip (approach). Fig. 3's order puts the second pair side by
+    // side; this order (pinion tip, pinion root, gear root, gear tip) sets both pairs two groups apart,
+    // the largest distance both can have at once in a string of four groups.
+    return {0, 1, 2, 3, 6, 7, 4, 5};
+}
+
+ReliefDesign GearReliefProblem::design(std::span<const double> x) const {
+    if (x.size() != 8) throw InputError("GearReliefProblem: a design has 8 parameters, got " + std::to_string(x.size()));
+    ReliefDesign d;
+    d.shape = shape_;
+    // The same degree-to-radian product as the config reader, so a result file reproduces exactly.
+    d.pinion = {x[0] * kDegToRad, x[1], x[2] * kDegToRad, x[3]};
+    d.gear = {x[4] * kDegToRad, x[5], x[6] * kDegToRad, x[7]};
+    return d;
+}
+
+std::vector<double> GearReliefProblem::parameters(const ReliefDesign& d) const {
+    return {d.pinion.tip_start_roll * kRadToDeg, d.pinion.tip_mag_um, d.pinion.root_start_roll * kRadToDeg,
+            d.pinion.root_mag_um, d.gear.tip_start_roll * kRadToDeg, d.gear.tip_mag_um,
+            d.gear.root_start_roll * kRadToDeg, d.gear.root_mag_um};
+}
+
+double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
+    contact::SteRequest rq;
+    rq.mean = false;
+    rq.peak_to_peak = objective_ == GearObjective::peak_to_peak;
+    rq.harmonic_objective = objective_ == GearObjective::harmonics;
+    const contact::SteAnalysis a = contact::analyze_ste(e.ste_mm, e.total_load_N, rq);
+    return objective_ == GearObjective::peak_to_peak ? *a.peak_to_peak_um : *a.harmonic_objective_um;
+}
+
+std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) const {
+    const contact::SteEvaluation e = model_->evaluate(design(x), torque_);
+    if (!e.ok()) return std::nullopt;
+    const double v = objective_of(e);
+    if (!std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+}  // namespace gearopt::opt
