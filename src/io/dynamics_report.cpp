@@ -1,0 +1,386 @@
+// [dynamics] settings, model data and outputs of the dynamic check (see the header).
+#include <gearopt/io/dynamics_report.hpp>
+
+#include <gearopt/common/error.hpp>
+#include <gearopt/io/output.hpp>
+#include <gearopt/io/report.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+namespace gearopt::io {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string fmt(const char* format, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, v);
+    return buf;
+}
+
+std::string ranges_text(const std::vector<dyn::OmegaRange>& r) {
+    if (r.empty()) return "none";
+    std::string s;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        if (i) s += ", ";
+        s += r[i].from == r[i].to ? fmt("%.3f", r[i].from) : fmt("%.3f", r[i].from) + " -> " + fmt("%.3f", r[i].to);
+    }
+    return s;
+}
+
+/// The `count` largest local maxima of the peak-to-peak of x̄ along a sweep (by increasing Ω).
+std::vector<const dyn::SweepPoint*> amplitude_peaks(const dyn::Sweep& sw, std::size_t count) {
+    std::vector<const dyn::SweepPoint*> p;
+    for (const auto& q : sw.points) p.push_back(&q);
+    std::sort(p.begin(), p.end(), [](auto a, auto b) { return a->omega < b->omega; });
+    std::vector<const dyn::SweepPoint*> peaks;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double a = p[i]->stats.peak_to_peak();
+        const bool left = i == 0 || a >= p[i - 1]->stats.peak_to_peak();
+        const bool right = i + 1 == p.size() || a > p[i + 1]->stats.peak_to_peak();
+        if (left && right) peaks.push_back(p[i]);
+    }
+    std::sort(peaks.begin(), peaks.end(),
+              [](auto a, auto b) { return a->stats.peak_to_peak() > b->stats.peak_to_peak(); });
+    if (peaks.size() > count) peaks.resize(count);
+    return peaks;
+}
+
+double max_multiplier_modulus(const dyn::SweepPoint& p) {
+    return std::max(std::abs(p.multipliers[0]), std::abs(p.multipliers[1]));
+}
+
+const char* design_colour(std::size_t d) { return d == 0 ? "#8c8c8c" : "#000000"; }
+const char* region_colour(std::size_t d) { return d == 0 ? "#f4a582" : "#92c5de"; }
+
+}  // namespace
+
+dyn::SweepOptions DynamicsSettings::sweep_options() const {
+    dyn::SweepOptions o;
+    o.omega_min = from;
+    o.omega_max = to;
+    o.points = steps + 1;
+    o.direction = direction;
+    return o;
+}
+
+dyn::SweepDirection parse_sweep_direction(const std::string& text, const std::string& where, const std::string& key) {
+    if (text == "backward") return dyn::SweepDirection::backward;
+    if (text == "forward") return dyn::SweepDirection::forward;
+    if (text == "both") return dyn::SweepDirection::both;
+    throw input_error(where, key, "\"" + text + "\"", "the rule: one of backward, forward, both");
+}
+
+DynamicsSettings read_dynamics_settings(const CaseConfig& config) {
+    DynamicsSettings s;
+    const toml::table* t = config.document["dynamics"].as_table();
+    if (!t) {
+        if (config.document.contains("dynamics"))
+            throw input_error(config.path, "dynamics", "(not a table)", "the rule: [dynamics] must be a table");
+        return s;
+    }
+    TableReader r(config.path, *t, "dynamics");
+    s.samples = static_cast<int>(r.integer_or("samples", s.samples, [](long long v) { return v >= 8 && v <= 4096; },
+                                              "8 <= samples <= 4096"));
+    s.harmonics = static_cast<int>(r.integer_or("harmonics", 0, [](long long v) { return v >= 1; }, "harmonics >= 1"));
+    s.lambda_per_m = r.number_or("lambda_per_m", s.lambda_per_m, [](double v) { return v > 0 && std::isfinite(v); },
+                                 "lambda_per_m > 0");
+    s.from = r.number_or("from", s.from, [](double v) { return v > 0; }, "from > 0");
+    s.to = r.number_or("to", s.to, [](double v) { return v > 0 && std::isfinite(v); }, "to > 0");
+    s.steps = static_cast<int>(
+        r.integer_or("steps", s.steps, [](long long v) { return v >= 2 && v <= 100000; }, "2 <= steps <= 100000"));
+    s.direction = parse_sweep_direction(r.string_or("direction", "backward"), config.path, "dynamics.direction");
+    r.finish();
+    validate_dynamics_settings(s, config.path, [](const std::string& k) { return "dynamics." + k; });
+    return s;
+}
+
+void validate_dynamics_settings(const DynamicsSettings& s, const std::string& where,
+                                const std::function<std::string(const std::string&)>& key) {
+    require(s.samples >= 8 && s.samples <= 4096, where, key("samples"), s.samples,
+            "the rule: 8 <= samples <= 4096 (mesh positions of the STE evaluation)");
+    require(s.harmonics >= 0, where, key("harmonics"), s.harmonics, "the rule: harmonics >= 1");
+    require(s.kept_harmonics() <= (s.samples - 1) / 2, where, key("harmonics"), s.harmonics,
+            "the rule: harmonics <= (samples - 1)/2 = " + std::to_string((s.samples - 1) / 2) +
+                " (what " + std::to_string(s.samples) + " samples resolve)");
+    require(std::isfinite(s.lambda_per_m) && s.lambda_per_m > 0, where, key("lambda_per_m"), s.lambda_per_m,
+            "the rule: lambda_per_m > 0");
+    require(std::isfinite(s.from) && s.from > 0, where, key("from"), s.from, "the rule: from > 0");
+    require(std::isfinite(s.to) && s.to > s.from, where, key("to"), s.to,
+            "the rule: to > from = " + num(s.from, 6));
+    require(s.steps >= 2 && s.steps <= 100000, where, key("steps"), s.steps, "the rule: 2 <= steps <= 100000");
+}
+
+dyn::GearPairData gear_pair_data(const PairGeometry& g, const PairInput& pair, std::vector<double> stiffness_N_per_m,
+                                 const DynamicsSettings& s) {
+    dyn::GearPairData d;
+    d.mesh_stiffness_N_per_m = std::move(stiffness_N_per_m);
+    d.harmonics = s.kept_harmonics();
+    d.base_radius_pinion_mm = g.pinion.rb;
+    d.base_radius_gear_mm = g.gear.rb;
+    d.inertia_pinion_kg_m2 = g.pinion.inertia;
+    d.inertia_gear_kg_m2 = g.gear.inertia;
+    d.pinion_torque_N_mm = pair.torque_Nmm;
+    d.backlash_mm = g.backlash_loa;
+    d.damping_ratio = pair.damping_ratio;
+    d.smoothing_lambda_per_m = s.lambda_per_m;
+    d.backside_phase_rad = g.backside_phase;
+    return d;
+}
+
+nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
+                             const DynamicsSettings& s) {
+    nlohmann::json j;
+    const auto& base = designs.front().model;
+    j["omega_n_rad_s"] = base.scales().natural_frequency_rad_s;
+    j["b_mm"] = 0.5 * g.backlash_loa;
+    j["settings"] = {{"samples", s.samples},
+                     {"harmonics", s.kept_harmonics()},
+                     {"lambda_per_m", s.lambda_per_m},
+                     {"lambda_bar", base.parameters().lambda_bar},
+                     {"from", s.from},
+                     {"to", s.to},
+                     {"steps", s.steps},
+                     {"direction", dyn::to_string(s.direction)},
+                     {"damping_ratio", base.parameters().damping_ratio},
+                     {"backside_phase_rad", base.parameters().backside_phase_rad},
+                     {"equivalent_mass_kg", base.scales().equivalent_mass_kg},
+                     {"preload_N", base.scales().preload_N}};
+    j["designs"] = nlohmann::json::array();
+    j["sweeps"] = nlohmann::json::array();
+    j["period_doubling"] = nlohmann::json::array();
+    j["contact_loss_ranges"] = nlohmann::json::array();
+    j["backside_impact_ranges"] = nlohmann::json::array();
+    j["not_periodic_ranges"] = nlohmann::json::array();
+    j["jumps"] = nlohmann::json::array();
+    for (const auto& d : designs) {
+        const auto& sc = d.model.scales();
+        nlohmann::json harm = nlohmann::json::array();
+        for (int h = 0; h < sc.stiffness.harmonics(); ++h)
+            harm.push_back({{"order", h + 1},
+                            {"amplitude_N_per_m", sc.stiffness.amplitude[h]},
+                            {"relative", d.model.parameters().kbar[h]},
+                            {"phase_rad", sc.stiffness.phase_rad[h]}});
+        j["designs"].push_back({{"design", d.name},
+                                {"source", d.source},
+                                {"relief", relief_json(d.relief, g)},
+                                {"ste_peak_to_peak_um", d.ste_peak_to_peak_um},
+                                {"omega_n_rad_s", sc.natural_frequency_rad_s},
+                                {"mean_stiffness_N_per_m", sc.mean_stiffness_N_per_m},
+                                {"force_bar", d.model.parameters().force},
+                                {"stiffness_samples_N_per_m", d.stiffness_N_per_m},
+                                {"stiffness_harmonics", harm}});
+        for (const auto& sw : d.sweeps) {
+            const char* dir = dyn::to_string(sw.direction);
+            nlohmann::json ratio = nlohmann::json::array(), mx = ratio, mn = ratio, mean = ratio, rms = ratio,
+                           frms = ratio, period = ratio, status = ratio, loss = ratio, back = ratio, mu = ratio;
+            for (const auto& p : sw.points) {
+                ratio.push_back(p.omega);
+                mx.push_back(p.stats.x_max);
+                mn.push_back(p.stats.x_min);
+                mean.push_back(p.stats.x_mean);
+                rms.push_back(p.stats.x_rms);
+                frms.push_back(p.stats.fluctuation_rms());
+                period.push_back(p.period);
+                status.push_back(dyn::to_string(p.status));
+                loss.push_back(p.stats.contact_loss);
+                back.push_back(p.stats.backside_impact);
+                mu.push_back(p.multipliers_available ? nlohmann::json(max_multiplier_modulus(p)) : nlohmann::json());
+            }
+            j["sweeps"].push_back({{"design", d.name},
+                                   {"direction", dir},
+                                   {"seconds", sw.seconds},
+                                   {"ratio", ratio},
+                                   {"max", mx},
+                                   {"min", mn},
+                                   {"mean", mean},
+                                   {"rms", rms},
+                                   {"fluctuation_rms", frms},
+                                   {"period", period},
+                                   {"status", status},
+                                   {"contact_loss", loss},
+                                   {"backside_impact", back},
+                                   {"max_multiplier_modulus", mu}});
+            auto add = [&](const char* key, const std::vector<dyn::OmegaRange>& rs) {
+                for (const auto& r : rs) j[key].push_back({{"design", d.name}, {"direction", dir}, {"from", r.from}, {"to", r.to}});
+            };
+            add("period_doubling", dyn::period_doubling_ranges(sw));
+            add("contact_loss_ranges", dyn::contact_loss_ranges(sw));
+            add("backside_impact_ranges", dyn::backside_impact_ranges(sw));
+            add("not_periodic_ranges", dyn::not_periodic_ranges(sw));
+            for (const auto& jp : dyn::find_jumps(sw))
+                j["jumps"].push_back({{"design", d.name},
+                                      {"direction", dir},
+                                      {"from", jp.omega_before},
+                                      {"to", jp.omega_after},
+                                      {"ptp_before", jp.ptp_before},
+                                      {"ptp_after", jp.ptp_after}});
+        }
+    }
+    return j;
+}
+
+std::string dynamics_csv(const std::vector<DesignDynamics>& designs) {
+    CsvTable t;
+    t.header = {"design", "direction", "ratio", "mesh_frequency_Hz", "x_max_over_b", "x_min_over_b",
+                "x_mean_over_b", "x_rms_over_b", "dte_peak_to_peak_um", "period_T", "status", "contact_loss",
+                "backside_impact", "max_floquet_multiplier_abs"};
+    for (const auto& d : designs) {
+        const double wn = d.model.scales().natural_frequency_rad_s;
+        const double b_um = d.model.scales().half_backlash_m * 1e6;
+        for (const auto& sw : d.sweeps)
+            for (const auto& p : sw.points)
+                t.add({d.name, dyn::to_string(sw.direction), num(p.omega), num(p.omega * wn / kTwoPi),
+                       num(p.stats.x_max), num(p.stats.x_min), num(p.stats.x_mean), num(p.stats.x_rms),
+                       num(p.stats.peak_to_peak() * b_um), std::to_string(p.period), dyn::to_string(p.status),
+                       p.stats.contact_loss ? "1" : "0", p.stats.backside_impact ? "1" : "0",
+                       p.multipliers_available ? num(max_multiplier_modulus(p)) : ""});
+    }
+    return t.str();
+}
+
+std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const DynamicsSettings& s) {
+    std::ostringstream o;
+    const auto& p0 = designs.front().model.parameters();
+    o << "gearopt dynamics: 1-DOF model (paper eqs. 1-11), " << s.samples << " stiffness samples, " << s.kept_harmonics()
+      << " harmonics, zeta = " << p0.damping_ratio << ", lambda = " << s.lambda_per_m
+      << " 1/m (lambda*b = " << fmt("%.4g", p0.lambda_bar) << "), back-side phase "
+      << fmt("%.6f", p0.backside_phase_rad) << " rad\n";
+    o << "  Omega = omega_m/omega_n from " << s.from << " to " << s.to << " in " << s.steps << " steps; x = x/b\n";
+    for (const auto& d : designs) {
+        const auto& sc = d.model.scales();
+        const auto& p = d.model.parameters();
+        o << "\n" << d.name << " (" << d.source << "): STE p-p " << fmt("%.3f", d.ste_peak_to_peak_um) << " um, k0 = "
+          << fmt("%.5g", sc.mean_stiffness_N_per_m) << " N/m, omega_n = " << fmt("%.1f", sc.natural_frequency_rad_s)
+          << " rad/s (" << fmt("%.1f", sc.natural_frequency_rad_s / kTwoPi) << " Hz), F/(b k0) = "
+          << fmt("%.4f", p.force) << "\n  k_j/k0 =";
+        for (double k : p.kbar) o << " " << fmt("%.4f", k);
+        o << "\n";
+        for (const auto& sw : d.sweeps) {
+            o << "  " << dyn::to_string(sw.direction) << " sweep (" << sw.points.size() << " frequencies, "
+              << fmt("%.1f", sw.seconds) << " s):\n";
+            o << "    period doubling (period >= 2): " << ranges_text(dyn::period_doubling_ranges(sw)) << "\n";
+            const auto p4 = dyn::period_ranges(sw, 4);
+            if (!p4.empty()) o << "    period >= 4: " << ranges_text(p4) << "\n";
+            o << "    contact loss (x < 1):          " << ranges_text(dyn::contact_loss_ranges(sw)) << "\n";
+            o << "    back-side impact (x < -1):     " << ranges_text(dyn::backside_impact_ranges(sw)) << "\n";
+            const auto np = dyn::not_periodic_ranges(sw);
+            if (!np.empty()) o << "    not periodic:                  " << ranges_text(np) << "\n";
+            const auto jumps = dyn::find_jumps(sw);
+            if (!jumps.empty()) {
+                o << "    jumps:                         ";
+                for (std::size_t i = 0; i < jumps.size(); ++i)
+                    o << (i ? ", " : "") << fmt("%.3f", jumps[i].omega_before) << " -> "
+                      << fmt("%.3f", jumps[i].omega_after) << " (p-p " << fmt("%.3f", jumps[i].ptp_before) << " -> "
+                      << fmt("%.3f", jumps[i].ptp_after) << ")";
+                o << "\n";
+            }
+            o << "    largest amplitudes (p-p of x):";
+            for (const auto* q : amplitude_peaks(sw, 4))
+                o << "  " << fmt("%.3f", q->stats.peak_to_peak()) << " at " << fmt("%.3f", q->omega) << " (x "
+                  << fmt("%.3f", q->stats.x_min) << " .. " << fmt("%.3f", q->stats.x_max) << ")";
+            o << "\n";
+        }
+    }
+    if (designs.size() > 1) {
+        o << "\ncompare vs baseline:";
+        for (std::size_t k = 0; k < designs.front().sweeps.size() && k < designs[1].sweeps.size(); ++k) {
+            auto top = [](const dyn::Sweep& sw) {
+                double m = 0;
+                for (const auto& q : sw.points) m = std::max(m, q.stats.peak_to_peak());
+                return m;
+            };
+            const double a = top(designs.front().sweeps[k]), b = top(designs[1].sweeps[k]);
+            o << " " << dyn::to_string(designs.front().sweeps[k].direction) << ": largest p-p of x " << fmt("%.3f", a)
+              << " -> " << fmt("%.3f", b);
+            if (a > 0) o << " (" << fmt("%+.1f", 100.0 * (b - a) / a) << " %)";
+            o << ";";
+        }
+        o << " STE p-p " << fmt("%.3f", designs.front().ste_peak_to_peak_um) << " -> "
+          << fmt("%.3f", designs[1].ste_peak_to_peak_um) << " um\n";
+    }
+    return o.str();
+}
+
+PlotSpec amplitude_frequency_plot(const std::vector<DesignDynamics>& designs) {
+    PlotSpec spec{"Amplitude-frequency diagram: max and min of x/b (shaded: contact loss; red points: period >= 2)",
+                  "omega_m / omega_n", "x / b", {}, false, false, false, "", 1000, 650};
+    std::ostringstream extra;
+    extra << "set key below\n"
+          << "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 3 lc rgb '#555555'\n"
+          << "set arrow from graph 0, first -1 to graph 1, first -1 nohead dt 3 lc rgb '#555555'\n";
+    int object = 1;
+    for (std::size_t k = 0; k < designs.size(); ++k) {
+        const auto& d = designs[k];
+        for (const auto& sw : d.sweeps) {
+            const bool fwd = sw.direction == dyn::SweepDirection::forward;
+            const std::string line = std::string("lines lw ") + (k == 0 ? "2.5" : "1.8") + (fwd ? " dt 2" : "") +
+                                     " lc rgb '" + design_colour(k) + "'";
+            io::Series mx{d.name + " " + dyn::to_string(sw.direction) + " (max, min)", {}, {}, line};
+            io::Series mn{"", {}, {}, line};  // same key entry as the max
+            io::Series pd{d.name + " " + dyn::to_string(sw.direction) + " period >= 2", {}, {},
+                          std::string("points pt ") + (k == 0 ? "7" : "5") + " ps 0.5 lc rgb '#d7191c'"};
+            for (const auto& p : sw.points) {
+                mx.x.push_back(p.omega), mx.y.push_back(p.stats.x_max);
+                mn.x.push_back(p.omega), mn.y.push_back(p.stats.x_min);
+                if (p.period >= 2) pd.x.push_back(p.omega), pd.y.push_back(p.stats.x_max);
+            }
+            spec.series.push_back(mx);
+            spec.series.push_back(mn);
+            if (!pd.x.empty()) spec.series.push_back(pd);
+            // Contact-loss regions shaded (half a step beyond the first and last point of each run).
+            const double half = sw.points.size() > 1 ? 0.5 * std::abs(sw.points[1].omega - sw.points[0].omega) : 0.0;
+            for (const auto& r : dyn::contact_loss_ranges(sw))
+                extra << "set object " << object++ << " rect from " << num(std::min(r.from, r.to) - half, 8)
+                      << ", graph 0 to " << num(std::max(r.from, r.to) + half, 8) << ", graph 1 fc rgb '"
+                      << region_colour(k) << "' fs transparent solid 0.25 noborder behind\n";
+        }
+    }
+    spec.extra = extra.str();
+    return spec;
+}
+
+PlotSpec mesh_stiffness_plot(const std::vector<DesignDynamics>& designs) {
+    PlotSpec spec{"Mesh stiffness over one mesh cycle (k = W/STE)", "mesh cycle (t omega_m / 2 pi)",
+                  "k [N/um]", {}, false, false, false, "set xrange [0:1]", 900, 500};
+    for (std::size_t k = 0; k < designs.size(); ++k) {
+        const auto& d = designs[k];
+        const auto& series = d.model.scales().stiffness;
+        io::Series f{d.name + ": " + std::to_string(d.model.harmonics()) + "-harmonic series", {}, {},
+                     std::string("lines lw 2 lc rgb '") + design_colour(k) + "'"};
+        for (int i = 0; i <= 400; ++i) {
+            const double u = i / 400.0;
+            f.x.push_back(u), f.y.push_back(series(kTwoPi * u) * 1e-6);
+        }
+        io::Series s{d.name + ": samples", {}, {}, std::string("points pt 7 ps 0.6 lc rgb '") + design_colour(k) + "'"};
+        const std::size_t n = d.stiffness_N_per_m.size();
+        for (std::size_t i = 0; i < n; ++i)
+            s.x.push_back(static_cast<double>(i) / static_cast<double>(n)), s.y.push_back(d.stiffness_N_per_m[i] * 1e-6);
+        spec.series.push_back(f);
+        spec.series.push_back(s);
+    }
+    return spec;
+}
+
+PlotSpec stiffness_spectrum_plot(const std::vector<DesignDynamics>& designs) {
+    PlotSpec spec{"Mesh stiffness spectrum", "harmonic of the mesh frequency", "k_j / k_0", {}, false, false, false,
+                  "", 900, 500};
+    const double width = designs.size() > 1 ? 0.35 : 0.6;
+    spec.extra = "set boxwidth " + num(width, 3) + "\nset style fill solid 0.8\nset xtics 1\nset yrange [0:*]";
+    for (std::size_t k = 0; k < designs.size(); ++k) {
+        const auto& d = designs[k];
+        const double shift = designs.size() > 1 ? (k == 0 ? -0.5 : 0.5) * width : 0.0;
+        io::Series bars{d.name, {}, {}, std::string("boxes lc rgb '") + design_colour(k) + "'"};
+        const auto& kb = d.model.parameters().kbar;
+        for (std::size_t j = 0; j < kb.size(); ++j) bars.x.push_back(j + 1.0 + shift), bars.y.push_back(kb[j]);
+        spec.series.push_back(bars);
+    }
+    return spec;
+}
+
+}  // namespace gearopt::io
