@@ -47,7 +47,7 @@ io::DynamicsSettings settings_of(const DynamicsOptions& o, const io::CaseConfig&
     const bool any_cli = o.from || o.to || o.steps || o.samples || o.harmonics || o.lambda;
     auto key = [&](const std::string& k) {
         const bool from_cli = (k == "from" && o.from) || (k == "to" && (o.to || o.from)) || (k == "steps" && o.steps) ||
-                              (k == "samples" && o.samples) || (k == "harmonics" && (o.harmonics || o.samples)) ||
+                              (k == "samples" && o.samples) || (k == "harmonics" && o.harmonics) ||
                               (k == "lambda_per_m" && o.lambda);
         return from_cli ? (k == "lambda_per_m" ? std::string("--lambda-per-m") : "--" + k) : "dynamics." + k;
     };

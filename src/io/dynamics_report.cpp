@@ -251,7 +251,7 @@ std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const D
       << " harmonics, zeta = " << p0.damping_ratio << ", lambda = " << s.lambda_per_m
       << " 1/m (lambda*b = " << fmt("%.4g", p0.lambda_bar) << "), back-side phase "
       << fmt("%.6f", p0.backside_phase_rad) << " rad\n";
-    o << "  Omega = omega_m/omega_n from " << s.from << " to " << s.to << " in " << s.steps << " steps; x = x/b\n";
+    o << "  Omega = omega_m/omega_n from " << s.from << " to " << s.to << " in " << s.steps << " steps; x = dynamic transmission error, b = half the backlash\n";
     for (const auto& d : designs) {
         const auto& sc = d.model.scales();
         const auto& p = d.model.parameters();
@@ -267,8 +267,8 @@ std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const D
             o << "    period doubling (period >= 2): " << ranges_text(dyn::period_doubling_ranges(sw)) << "\n";
             const auto p4 = dyn::period_ranges(sw, 4);
             if (!p4.empty()) o << "    period >= 4: " << ranges_text(p4) << "\n";
-            o << "    contact loss (x < 1):          " << ranges_text(dyn::contact_loss_ranges(sw)) << "\n";
-            o << "    back-side impact (x < -1):     " << ranges_text(dyn::backside_impact_ranges(sw)) << "\n";
+            o << "    contact loss (x/b < 1):        " << ranges_text(dyn::contact_loss_ranges(sw)) << "\n";
+            o << "    back-side impact (x/b < -1):   " << ranges_text(dyn::backside_impact_ranges(sw)) << "\n";
             const auto np = dyn::not_periodic_ranges(sw);
             if (!np.empty()) o << "    not periodic:                  " << ranges_text(np) << "\n";
             const auto jumps = dyn::find_jumps(sw);
@@ -280,9 +280,9 @@ std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const D
                       << fmt("%.3f", jumps[i].ptp_after) << ")";
                 o << "\n";
             }
-            o << "    largest amplitudes (p-p of x):";
+            o << "    largest amplitudes (p-p of x/b):";
             for (const auto* q : amplitude_peaks(sw, 4))
-                o << "  " << fmt("%.3f", q->stats.peak_to_peak()) << " at " << fmt("%.3f", q->omega) << " (x "
+                o << "  " << fmt("%.3f", q->stats.peak_to_peak()) << " at " << fmt("%.3f", q->omega) << " (x/b "
                   << fmt("%.3f", q->stats.x_min) << " .. " << fmt("%.3f", q->stats.x_max) << ")";
             o << "\n";
         }
@@ -296,7 +296,7 @@ std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const D
                 return m;
             };
             const double a = top(designs.front().sweeps[k]), b = top(designs[1].sweeps[k]);
-            o << " " << dyn::to_string(designs.front().sweeps[k].direction) << ": largest p-p of x " << fmt("%.3f", a)
+            o << " " << dyn::to_string(designs.front().sweeps[k].direction) << ": largest p-p of x/b " << fmt("%.3f", a)
               << " -> " << fmt("%.3f", b);
             if (a > 0) o << " (" << fmt("%+.1f", 100.0 * (b - a) / a) << " %)";
             o << ";";

@@ -1,0 +1,147 @@
+// `gearopt dynamics` end to end on the paper pair (cheap FE mesh, short sweeps): the dynamics.json
+// contract, sweep.csv and plots; exit code 2 and nothing written on bad options.
+#include <catch2/catch.hpp>
+
+#include "support/test_support.hpp"
+
+#include <gearopt/io/config.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+
+using namespace gearopt;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// The paper pair with a coarse FE mesh (the compliance is cached in the build's test cache).
+std::string cheap_config(const test::TempDir& tmp, const std::string& extra = "") {
+    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
+    std::string text = test::read_file(test::source_path("configs/paper_case_a.toml"));
+    return tmp.write("case.toml", text + "\n[fem]\nrefinement = 0.5\n" + extra);
+}
+
+/// Linear tip relief of `mag_um` on both gears from the single/double-contact boundaries (D on the pinion,
+/// B on the gear).
+std::string tip_relief_file(const test::TempDir& tmp, double mag_um) {
+    const io::Case c = io::load_case(test::source_path("configs/paper_case_a.toml"));
+    const auto& g = c.geometry;
+    constexpr double deg = 180.0 / std::numbers::pi;
+    const double pinion_tip = g.D / g.pinion.rb * deg, gear_tip = (g.T1T2 - g.B) / g.gear.rb * deg;
+    const std::string m = std::to_string(mag_um);
+    return tmp.write("relief.toml", "[relief]\ntype = \"linear\"\n[relief.pinion]\ntip_start_roll_deg = " +
+                                        std::to_string(pinion_tip) + "\ntip_mag_um = " + m +
+                                        "\nroot_start_roll_deg = " + std::to_string(g.roll1.pitch * deg) +
+                                        "\nroot_mag_um = 0\n[relief.gear]\ntip_start_roll_deg = " +
+                                        std::to_string(gear_tip) + "\ntip_mag_um = " + m +
+                                        "\nroot_start_roll_deg = " + std::to_string(g.roll2.pitch * deg) +
+                                        "\nroot_mag_um = 0\n");
+}
+
+int entries(const std::filesystem::path& p) {
+    int n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(p)) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("gearopt dynamics on the paper pair: both designs and directions with contract outputs", "[app][cli]") {
+    test::TempDir tmp;
+    const std::string cfg = cheap_config(tmp);
+    const std::string relief = tip_relief_file(tmp, 20.0);
+    const std::string dir = (tmp.path / "run").string();
+    std::string out;
+    REQUIRE(test::run_gearopt("dynamics " + cfg + " --compare " + relief +
+                                  " --sweep both --from 0.6 --to 2.4 --steps 12 --out " + dir,
+                              out, tmp) == 0);
+    CHECK_THAT(out, Contains("sweep running") && Contains("baseline") && Contains("compare") &&
+                        Contains("period doubling") && Contains("contact loss") && Contains("largest amplitudes"));
+    for (const char* f : {"dynamics.json", "sweep.csv", "amplitude_frequency.gp", "mesh_stiffness.gp",
+                          "stiffness_spectrum.gp"})
+        CHECK(std::filesystem::exists(std::filesystem::path(dir) / f));
+    // The shared contract checker, where this machine has it (the keys are also checked below).
+    const std::string checker = "/work/shared/contracts/check.py";
+    if (std::filesystem::exists(checker)) {
+        const int rc = std::system(("python3 " + checker + " dynamics " + dir + "/dynamics.json >" +
+                                    (tmp.path / "check.log").string() + " 2>&1").c_str());
+        INFO(test::read_file((tmp.path / "check.log").string()));
+        CHECK(rc == 0);
+    }
+
+    const auto j = nlohmann::json::parse(test::read_file(dir + "/dynamics.json"));
+    for (const char* key : {"omega_n_rad_s", "b_mm", "sweeps", "period_doubling", "contact_loss_ranges"}) CHECK(j.contains(key));
+    for (const auto& r : j["period_doubling"]) CHECK((r["design"].is_string() && r["from"].is_number() && r["to"].is_number()));
+    CHECK(j["b_mm"].get<double>() == Approx(0.156).margin(5e-4));  // 2b = 0.312 mm (Table 2)
+    CHECK(j["omega_n_rad_s"].get<double>() > 1000.0);
+    CHECK(j["settings"]["samples"] == 15);
+    CHECK(j["settings"]["harmonics"] == 7);
+    CHECK(j["settings"]["backside_phase_rad"].get<double>() == Approx(1.594232).margin(1e-6));
+    REQUIRE(j["sweeps"].size() == 4);
+    for (const auto& s : j["sweeps"]) {
+        CHECK(s["ratio"].size() == 13);
+        CHECK(s["max"].size() == 13);
+        for (std::size_t i = 0; i < 13; ++i) CHECK(s["max"][i].get<double>() >= s["min"][i].get<double>());
+    }
+    CHECK(j["sweeps"][0]["design"] == "baseline");
+    CHECK(j["sweeps"][0]["direction"] == "backward");
+    CHECK(j["sweeps"][0]["ratio"][0].get<double>() == Approx(2.4));  // backward: decreasing ratio
+    CHECK(j["sweeps"][1]["direction"] == "forward");
+    CHECK(j["sweeps"][2]["design"] == "compare");
+    // The relief lowers the stiffness fluctuation and so the STE peak-to-peak of the design.
+    CHECK(j["designs"][1]["ste_peak_to_peak_um"].get<double>() < j["designs"][0]["ste_peak_to_peak_um"].get<double>());
+
+    const std::string csv = test::read_file(dir + "/sweep.csv");
+    CHECK_THAT(csv, Contains("ratio") && Contains("x_max_over_b") && Contains("dte_peak_to_peak_um") &&
+                        Contains("mesh_frequency_Hz"));
+}
+
+TEST_CASE("gearopt dynamics: bad options and settings exit 2 and write nothing", "[app][cli][input]") {
+    test::TempDir tmp;
+    const std::string cfg = cheap_config(tmp);
+    const std::string dir = (tmp.path / "run").string();
+    struct Bad {
+        std::string args, message;
+    };
+    const std::vector<Bad> bad{
+        {"--from 2 --to 1", "--to = 1 violates the rule: to > from = 2"},
+        {"--from 1.5 --to 1.5", "to > from"},
+        {"--steps 1", "--steps = 1 violates"},
+        {"--sweep sideways", "--sweep = \"sideways\" violates the rule: one of backward, forward, both"},
+        {"--samples 5", "--samples = 5 violates"},
+        {"--harmonics 9", "--harmonics = 9 violates the rule: harmonics <= (samples - 1)/2 = 7"},
+        {"--lambda-per-m -1", "--lambda-per-m = -1 violates"},
+        {"--compare " + (tmp.path / "missing.json").string(), "missing.json: file not found"},
+    };
+    for (const auto& b : bad) {
+        std::string out;
+        INFO(b.args);
+        CHECK(test::run_gearopt("dynamics " + cfg + " " + b.args + " --out " + dir, out, tmp) == 2);
+        CHECK_THAT(out, Contains(b.message));
+        CHECK_FALSE(std::filesystem::exists(dir));
+    }
+    // The [dynamics] section is read strictly.
+    test::TempDir tmp2;
+    std::string out;
+    const std::string typo = cheap_config(tmp2, "[dynamics]\nsteps = 40\nstep = 20\n");
+    CHECK(test::run_gearopt("dynamics " + typo + " --out " + dir, out, tmp2) == 2);
+    CHECK_THAT(out, Contains("dynamics.step"));
+    const std::string order = cheap_config(tmp2, "[dynamics]\nfrom = 2.0\nto = 1.0\n");
+    CHECK(test::run_gearopt("dynamics " + order + " --out " + dir, out, tmp2) == 2);
+    CHECK_THAT(out, Contains("dynamics.to = 1 violates the rule: to > from = 2"));
+    CHECK_FALSE(std::filesystem::exists(dir));
+    CHECK(entries(tmp.path) == 2);  // case.toml and the run log only
+}
+
+TEST_CASE("gearopt dynamics --help explains the options", "[app][cli]") {
+    test::TempDir tmp;
+    std::string out;
+    CHECK(test::run_gearopt("dynamics --help", out, tmp) == 0);
+    for (const char* opt : {"--relief", "--compare", "--sweep", "--from", "--to", "--steps", "--samples", "--harmonics",
+                            "--lambda-per-m", "--out", "[dynamics]"})
+        CHECK_THAT(out, Contains(opt));
+}
