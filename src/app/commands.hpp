@@ -19,12 +19,14 @@ Command register_geometry(CLI::App& app);
 Command register_ste(CLI::App& app);
 Command register_optimize(CLI::App& app);
 Command register_dynamics(CLI::App& app);
+Command register_reliability(CLI::App& app);
 
 inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_geometry(app));
     list.push_back(register_ste(app));
     list.push_back(register_optimize(app));
     list.push_back(register_dynamics(app));
+    list.push_back(register_reliability(app));
 }
 
 }  // namespace gearopt::app

@@ -1,0 +1,84 @@
+// Monte Carlo reliability of a relief design under manufacturing errors (paper §6, Table 6).
+//
+// Every sample is the nominal design plus independent normal errors (tolerance.hpp), evaluated exactly
+// (LTCA) on a pool of threads, results by index, so a seed gives the same study for any thread count.
+// Reported: the nominal p-p, the sample mean, standard deviation (n − 1), extremes, the fraction better
+// than nominal and the standard error of the mean s/√n; the Table-6 bands of the p-p increase over the
+// nominal, empirical and from a Gaussian fit of the increase (the paper's assumption), each with the
+// largest p-p of the band and its reduction against the unmodified pair.
+//
+// Sensitivity, two measures: one-at-a-time ±σ_i perturbations of each parameter alone (d± = p-p(x ± σ_i e_i)
+// − nominal; index = sqrt((d+² + d−²)/2), which near a non-smooth minimum catches the kink a central
+// difference would average away), and the correlation of each parameter's error with the sampled p-p.
+// Parameters in the order of opt::GearReliefProblem (deg, µm).
+#pragma once
+
+#include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/reliability/tolerance.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gearopt::reliability {
+
+struct ReliabilitySettings {
+    ToleranceModel tolerance;
+    std::size_t samples = 100;
+    std::uint64_t seed = 1;
+    unsigned threads = 0;  ///< 0 = all cores; results do not depend on it
+    /// Throws InputError naming `where` (tolerances, within, samples >= 2).
+    void validate(const std::string& where) const;
+};
+
+struct Sample {
+    std::array<double, 8> error{};      ///< drawn error, problem units
+    PerturbedParameters parameters;     ///< the evaluated design
+    std::optional<double> peak_to_peak_um;  ///< empty: the load sharing failed
+};
+
+/// One band of the p-p increase over the nominal, lower <= increase < upper [%].
+struct Band {
+    std::string label;                  ///< "<0", "0-20", ..., ">100"
+    double lower_percent = 0, upper_percent = 0;  ///< ±inf at the open ends
+    double probability_empirical = 0, probability_gaussian = 0;
+    std::optional<double> max_peak_to_peak_um;  ///< nominal (1 + upper/100); empty for the open top band
+    std::optional<double> reduction_percent;    ///< of max_peak_to_peak_um against the unmodified pair
+};
+
+struct Sensitivity {
+    std::string parameter;
+    double sigma = 0;                   ///< σ of this parameter (deg or µm)
+    double minus_um = 0, plus_um = 0;   ///< p-p change at −σ and +σ (NaN if that evaluation failed)
+    double index_um = 0;                ///< sqrt((d−² + d+²)/2)
+    double correlation = 0;             ///< Pearson correlation of the sampled error with the p-p
+};
+
+struct ReliabilityStudy {
+    ReliabilitySettings settings;
+    std::array<double, 8> nominal_parameters{};
+    double nominal_um = 0, baseline_um = 0;
+    std::vector<Sample> samples;
+    std::size_t evaluated = 0, failed = 0;   ///< successful / failed sample evaluations
+    double mean_um = 0, std_um = 0, min_um = 0, max_um = 0, sem_um = 0;
+    double fraction_below_nominal = 0;       ///< p-p < nominal
+    double fraction_at_nominal = 0;          ///< |p-p − nominal| <= 1e-9 nominal (extremes the errors do not reach)
+    double mean_increase_percent = 0, std_increase_percent = 0;  ///< Gaussian fit of the increase
+    int ends_clamped = 0, overlaps_merged = 0, negative_magnitudes = 0;  ///< out-of-range model, summed
+    std::vector<Band> bands;
+    std::vector<Sensitivity> sensitivity;
+    std::size_t most_sensitive = 0;          ///< index into sensitivity
+    double seconds = 0;                      ///< wall time of all evaluations
+};
+
+/// The Table-6 increase bands [%]: <0, 0-20, 20-40, 40-60, 60-80, 80-100, >100.
+std::vector<Band> table6_bands();
+
+/// Runs the study around `nominal` (a design of `problem`, whose objective must be the peak to peak).
+/// Throws NumericalError if the nominal or the unmodified pair fails, or fewer than 2 samples succeed.
+ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                 const ReliabilitySettings& settings);
+
+}  // namespace gearopt::reliability

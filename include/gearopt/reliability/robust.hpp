@@ -1,0 +1,55 @@
+// Robust-design objective (beyond the paper): mean + k·std of the STE peak to peak of a design under the
+// tolerance model of tolerance.hpp, estimated from M samples. Common random numbers: the M standard
+// normal error vectors are drawn once from the seed and reused for every design, so two designs are
+// compared on the same manufacturing errors and the objective is a deterministic, smooth-as-possible
+// function of the design (a GA or the Kriging surrogate sees no sampling noise between designs).
+// The std is the sample std (M − 1); a sample whose load sharing fails makes the design a failure.
+// Out-of-range perturbations follow perturb() (tolerance.hpp). A meta-problem in the pagmo2 sense: it
+// wraps a GearReliefProblem (objective: peak to peak) and has its bounds; each evaluation costs M exact
+// evaluations (run serially in the calling thread; the optimizers parallelise over designs).
+#pragma once
+
+#include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/reliability/tolerance.hpp>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace gearopt::reliability {
+
+struct RobustSettings {
+    ToleranceModel tolerance;
+    std::size_t samples = 16;  ///< M, >= 2
+    double k = 1.0;            ///< weight of the std, >= 0
+    std::uint64_t seed = 1;    ///< of the common random numbers
+    void validate(const std::string& where) const;
+};
+
+/// mean and std of a robust evaluation.
+struct RobustValue {
+    double mean_um = 0, std_um = 0;
+};
+
+class RobustReliefProblem : public opt::Problem {
+public:
+    RobustReliefProblem(std::shared_ptr<const opt::GearReliefProblem> nominal, const RobustSettings& settings);
+
+    std::size_t dimension() const override { return 8; }
+    opt::Bounds bounds() const override { return nominal_->bounds(); }
+    /// mean + k std of the p-p over the M common error vectors [µm]; nullopt if any sample fails.
+    std::optional<double> evaluate(std::span<const double> x) const override;
+    std::string name() const override { return "robust gear relief (mean + k std of the peak to peak)"; }
+
+    /// The mean and std behind evaluate(x).
+    std::optional<RobustValue> statistics(std::span<const double> x) const;
+    const RobustSettings& settings() const { return settings_; }
+    const opt::GearReliefProblem& nominal() const { return *nominal_; }
+
+private:
+    std::shared_ptr<const opt::GearReliefProblem> nominal_;
+    RobustSettings settings_;
+    std::vector<std::array<double, 8>> errors_;  ///< M × 8, problem units
+};
+
+}  // namespace gearopt::reliability

@@ -1,0 +1,84 @@
+// Manufacturing tolerance model of the reliability analysis (paper §6): each of the 8 relief parameters
+// gets an independent normal error whose σ puts the fraction `within` of the gears inside ± the
+// tolerance, σ = tol / z with z = Φ⁻¹((1 + within)/2) (1 µm and 0.2° at 90 %: z = 1.6449, σ = 0.6080 µm
+// and 0.1216°).
+//
+// Errors are drawn from one seeded opt::Rng in the calling thread with a Box–Muller transform written out
+// here (std::normal_distribution is implementation-defined), so a seed gives the same samples on every
+// platform and for every thread count.
+//
+// Out-of-range perturbations (parameter order and units of opt::GearReliefProblem: deg, µm):
+//  - A negative magnitude is excess material: kept as a negative relief, i.e. the same relief law with a
+//    negative C (relief_um and the LTCA separations are linear in C and accept it).
+//  - A tip relief starting beyond the tip (ξ_ts > ξ_tip) or a root relief starting below the start of
+//    active profile (ξ_rs < ξ_sap) leaves nothing on the active flank: the start is set to the flank end,
+//    which relief_um evaluates identically (a zero-length relief removes nothing) — recorded, not hidden.
+//  - Crossing the pitch point is physical (a ground relief may start anywhere on the flank): kept. Only
+//    if the tip start falls below the root start (the two ramps would overlap) do both starts move to
+//    their midpoint: the unmodified band shrinks to a point where the two ramps meet.
+#pragma once
+
+#include <gearopt/geometry/gear.hpp>
+#include <gearopt/optimize/random.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gearopt::reliability {
+
+/// Standard normal CDF Φ(x).
+double normal_cdf(double x);
+
+/// Standard normal quantile Φ⁻¹(p), 0 < p < 1 (Acklam's rational approximation, relative error
+/// 1.15e-9, refined by one Halley step on erfc to about machine precision).
+double normal_quantile(double p);
+
+/// One standard normal draw: Box–Muller, both outputs used (the second kept for the next call).
+class NormalSource {
+public:
+    explicit NormalSource(std::uint64_t seed) : rng_(seed) {}
+    double next();
+
+private:
+    opt::Rng rng_;
+    double spare_ = 0;
+    bool has_spare_ = false;
+};
+
+/// Tolerances of the 8 relief parameters and the fraction of gears they must hold.
+struct ToleranceModel {
+    double mag_tol_um = 1.0;     ///< ± tolerance of each magnitude [µm]
+    double roll_tol_deg = 0.2;   ///< ± tolerance of each start roll angle [deg]
+    double within = 0.9;         ///< fraction of gears within ± the tolerance, 0 < within < 1
+
+    /// Throws InputError naming `where` unless tolerances > 0 and 0 < within < 1.
+    void validate(const std::string& where) const;
+    double z() const { return normal_quantile(0.5 * (1.0 + within)); }
+    double sigma_mag_um() const { return mag_tol_um / z(); }
+    double sigma_roll_deg() const { return roll_tol_deg / z(); }
+    /// σ of each parameter in problem order (roll, mag, roll, mag, ...) [deg or µm].
+    std::array<double, 8> sigmas() const;
+};
+
+/// True for the roll-angle entries of the 8-parameter vector (0, 2, 4, 6).
+inline bool is_roll_parameter(std::size_t i) { return i % 2 == 0; }
+
+/// `count` × 8 standard normal errors, sample-major (sample k uses draws 8k..8k+7, so the first samples of
+/// a larger run equal a smaller run with the same seed).
+std::vector<std::array<double, 8>> draw_standard_errors(std::size_t count, std::uint64_t seed);
+
+/// A perturbed parameter vector and what the out-of-range model changed.
+struct PerturbedParameters {
+    std::array<double, 8> x{};   ///< problem units (deg, µm)
+    int ends_clamped = 0;        ///< starts moved to the flank end (no relief left on the flank)
+    int overlaps_merged = 0;     ///< flanks whose tip and root ramps would have overlapped
+    int negative_magnitudes = 0; ///< magnitudes below zero (excess material)
+};
+
+/// nominal + error (both problem units), then the out-of-range model above with the pair's roll angles.
+PerturbedParameters perturb(const std::array<double, 8>& nominal, const std::array<double, 8>& error,
+                            const PairGeometry& g);
+
+}  // namespace gearopt::reliability

@@ -1,0 +1,56 @@
+// Robust-design objective with common random numbers (see the header).
+#include <gearopt/reliability/robust.hpp>
+
+#include <gearopt/common/error.hpp>
+
+#include <cmath>
+
+namespace gearopt::reliability {
+
+void RobustSettings::validate(const std::string& where) const {
+    tolerance.validate(where);
+    require(samples >= 2 && samples <= 10000, where, "robust.samples", samples, "the rule: 2 <= samples <= 10000");
+    require(std::isfinite(k) && k >= 0, where, "robust.k", k, "the rule: k >= 0");
+}
+
+RobustReliefProblem::RobustReliefProblem(std::shared_ptr<const opt::GearReliefProblem> nominal,
+                                         const RobustSettings& settings)
+    : nominal_(std::move(nominal)), settings_(settings) {
+    settings_.validate("RobustReliefProblem");
+    require(nominal_->objective() == opt::GearObjective::peak_to_peak, "RobustReliefProblem", "objective",
+            opt::to_string(nominal_->objective()), "the rule: the robust objective is on the STE peak to peak");
+    const std::array<double, 8> sigma = settings_.tolerance.sigmas();
+    errors_ = draw_standard_errors(settings_.samples, settings_.seed);
+    for (auto& row : errors_)
+        for (std::size_t i = 0; i < 8; ++i) row[i] *= sigma[i];
+}
+
+std::optional<RobustValue> RobustReliefProblem::statistics(std::span<const double> x) const {
+    if (x.size() != 8) throw InputError("RobustReliefProblem: a design has 8 parameters, got " + std::to_string(x.size()));
+    std::array<double, 8> nominal{};
+    std::copy_n(x.begin(), 8, nominal.begin());
+    const PairGeometry& g = nominal_->model().geometry();
+    std::vector<double> pp;
+    pp.reserve(errors_.size());
+    for (const auto& e : errors_) {
+        const PerturbedParameters p = perturb(nominal, e, g);
+        const std::optional<double> v = nominal_->evaluate(p.x);
+        if (!v) return std::nullopt;
+        pp.push_back(*v);
+    }
+    const double n = static_cast<double>(pp.size());
+    RobustValue r;
+    for (double v : pp) r.mean_um += v / n;
+    double ss = 0;
+    for (double v : pp) ss += (v - r.mean_um) * (v - r.mean_um);
+    r.std_um = std::sqrt(ss / (n - 1));
+    return r;
+}
+
+std::optional<double> RobustReliefProblem::evaluate(std::span<const double> x) const {
+    const auto s = statistics(x);
+    if (!s) return std::nullopt;
+    return s->mean_um + settings_.k * s->std_um;
+}
+
+}  // namespace gearopt::reliability

@@ -1,0 +1,248 @@
+// Reliability Monte Carlo: the tolerance model (σ, quantile accuracy, seeded draws, out-of-range
+// perturbations), determinism across thread counts, the 1/√N fall of the standard error, and the CLI
+// (outputs and refusals). FE on a coarse mesh (refinement 0.5) with the shared test cache.
+#include <catch2/catch.hpp>
+
+#include "support/test_support.hpp"
+
+#include <gearopt/io/report.hpp>
+#include <gearopt/reliability/monte_carlo.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+using namespace gearopt;
+using Catch::Matchers::Contains;
+
+namespace {
+// A design near the case-D optimum (deg, µm in GearReliefProblem order).
+const std::vector<double> kNominal{31.40, 16.25, 23.84, 13.125, 29.77, 9.375, 23.06, 2.5};
+
+struct CheapCase {
+    io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
+    std::shared_ptr<const contact::MeshModel> model = contact::build_mesh_model(c.geometry, test::test_settings(c, 0.5)).model;
+    opt::GearReliefProblem problem{model, ReliefShape::linear, opt::GearObjective::peak_to_peak, c.config.pair.torque_Nmm};
+};
+
+std::array<double, 8> arr(const std::vector<double>& v) {
+    std::array<double, 8> a{};
+    std::copy_n(v.begin(), 8, a.begin());
+    return a;
+}
+}  // namespace
+
+TEST_CASE("sigma of the tolerance model: 1 um and 0.2 deg at 90 percent", "[reliability][tolerance]") {
+    const reliability::ToleranceModel t;
+    CHECK(t.z() == Approx(1.6448536269514722).epsilon(1e-14));
+    CHECK(t.sigma_mag_um() == Approx(0.6080).margin(5e-5));
+    CHECK(t.sigma_roll_deg() == Approx(0.1216).margin(5e-5));
+    CHECK(t.sigma_mag_um() == Approx(1.0 / 1.6448536269514722).epsilon(1e-13));
+    const auto s = t.sigmas();
+    CHECK(s[0] == t.sigma_roll_deg());
+    CHECK(s[7] == t.sigma_mag_um());
+}
+
+TEST_CASE("normal quantile is accurate to 1e-13 relative from 1e-300 to the upper tail", "[reliability][tolerance]") {
+    // Reference values (Wolfram/mpmath, 16 digits).
+    CHECK(reliability::normal_quantile(0.975) == Approx(1.959963984540054).epsilon(1e-14));
+    CHECK(reliability::normal_quantile(0.5) == Approx(0.0).margin(1e-16));
+    CHECK(reliability::normal_quantile(0.8413447460685429) == Approx(1.0).epsilon(1e-13));
+    CHECK(reliability::normal_quantile(1e-10) == Approx(-6.361340902404056).epsilon(1e-13));
+    CHECK(reliability::normal_quantile(0.02) == Approx(-2.053748910631823).epsilon(1e-13));
+    // Round trip through the CDF across the three regions of Acklam's approximation.
+    for (double p : {1e-300, 1e-20, 1e-5, 0.01, 0.02425, 0.1, 0.3, 0.5, 0.7, 0.9, 0.97575, 0.99})
+        CHECK(reliability::normal_cdf(reliability::normal_quantile(p)) == Approx(p).epsilon(1e-13));
+    for (double q : {1e-5, 1e-10, 1e-15}) {  // upper tail: Q(x) = 1 - p, which is exact in double
+        const double p = 1.0 - q;
+        const double x = reliability::normal_quantile(p);
+        CHECK(0.5 * std::erfc(x / std::sqrt(2.0)) == Approx(1.0 - p).epsilon(1e-12));
+        CHECK(x == Approx(-reliability::normal_quantile(1.0 - p)).epsilon(1e-12));
+    }
+    CHECK_THROWS_AS(reliability::normal_quantile(0.0), InputError);
+    CHECK_THROWS_AS(reliability::normal_quantile(1.0), InputError);
+}
+
+TEST_CASE("seeded normal draws are reproducible, prefix-stable and standard normal", "[reliability][random]") {
+    const auto a = reliability::draw_standard_errors(5000, 42), b = reliability::draw_standard_errors(5000, 42);
+    const auto small = reliability::draw_standard_errors(10, 42), other = reliability::draw_standard_errors(10, 43);
+    CHECK(a == b);
+    CHECK(std::equal(small.begin(), small.end(), a.begin()));
+    CHECK(small != other);
+    double m = 0, v = 0, n = 0;
+    for (const auto& row : a)
+        for (double x : row) m += x, v += x * x, n += 1;
+    m /= n;
+    v = v / n - m * m;
+    CHECK(std::abs(m) < 4.0 / std::sqrt(n));             // 4 standard errors
+    CHECK(std::abs(v - 1.0) < 4.0 * std::sqrt(2.0 / n));
+}
+
+TEST_CASE("out-of-range perturbations: negative magnitude kept, starts at the flank ends, overlaps merged", "[reliability][tolerance]") {
+    const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
+    const PairGeometry& g = c.geometry;
+    constexpr double deg = 180.0 / 3.14159265358979323846;
+    std::array<double, 8> nominal = arr(kNominal), e{};
+    e[7] = -4.0;                                   // gear root magnitude 2.5 → −1.5 µm: excess material
+    e[0] = 10.0;                                   // pinion tip start beyond the tip
+    e[6] = -5.0;                                   // gear root start below the SAP
+    auto p = reliability::perturb(nominal, e, g);
+    CHECK(p.x[7] == Approx(-1.5));
+    CHECK(p.negative_magnitudes == 1);
+    CHECK(p.x[0] == Approx(g.roll1.tip * deg));
+    CHECK(p.x[6] == Approx(g.roll2.sap * deg));
+    CHECK(p.ends_clamped == 2);
+    CHECK(p.overlaps_merged == 0);
+    // Clamping to the flank end is what relief_um already does beyond it: no relief on the flank.
+    FlankRelief beyond{g.roll1.tip + 0.01, 16.0, 0.4, 0.0}, at_end{g.roll1.tip, 16.0, 0.4, 0.0};
+    for (double xi = g.roll1.sap; xi <= g.roll1.tip; xi += 0.01)
+        CHECK(relief_um(beyond, ReliefShape::linear, xi, g.roll1.sap, g.roll1.tip) ==
+              relief_um(at_end, ReliefShape::linear, xi, g.roll1.sap, g.roll1.tip));
+    // A negative magnitude is the same law with the opposite sign.
+    FlankRelief pos{0.55, 10.0, 0.40, 5.0}, neg{0.55, -10.0, 0.40, -5.0};
+    for (double xi : {0.35, 0.45, 0.6})
+        CHECK(relief_um(neg, ReliefShape::linear, xi, g.roll1.sap, g.roll1.tip) ==
+              Approx(-relief_um(pos, ReliefShape::linear, xi, g.roll1.sap, g.roll1.tip)));
+    // Tip start below root start: both move to the midpoint.
+    std::array<double, 8> close = nominal, e2{};
+    close[0] = 27.6, close[2] = 27.4;
+    e2[0] = -0.3, e2[2] = 0.1;                     // 27.3 < 27.5
+    p = reliability::perturb(close, e2, g);
+    CHECK(p.x[0] == Approx(27.4));
+    CHECK(p.x[2] == Approx(27.4));
+    CHECK(p.overlaps_merged == 1);
+}
+
+TEST_CASE("a negative relief magnitude is evaluated by the LTCA", "[reliability][tolerance]") {
+    CheapCase cc;
+    std::vector<double> x = kNominal;
+    x[7] = -1.0;
+    const auto e = cc.model->evaluate(cc.problem.design(x), cc.c.config.pair.torque_Nmm);
+    CHECK(e.ok());
+    const auto v = cc.problem.evaluate(x);
+    REQUIRE(v);
+    CHECK(std::isfinite(*v));
+    CHECK(*v > 0);
+}
+
+TEST_CASE("reliability: the same seed gives the same study with 1 and 2 threads", "[reliability][montecarlo][determinism]") {
+    CheapCase cc;
+    reliability::ReliabilitySettings s;
+    s.samples = 40;
+    s.seed = 7;
+    s.threads = 1;
+    const auto a = reliability::run_reliability(cc.problem, cc.problem.design(kNominal), s);
+    s.threads = 2;
+    const auto b = reliability::run_reliability(cc.problem, cc.problem.design(kNominal), s);
+    REQUIRE(a.samples.size() == 40);
+    for (std::size_t k = 0; k < a.samples.size(); ++k) {
+        CHECK(a.samples[k].error == b.samples[k].error);
+        CHECK(a.samples[k].peak_to_peak_um == b.samples[k].peak_to_peak_um);
+    }
+    CHECK(a.mean_um == b.mean_um);
+    CHECK(a.std_um == b.std_um);
+    CHECK(a.most_sensitive == b.most_sensitive);
+    // Consistency of the summary.
+    CHECK(a.min_um <= a.mean_um);
+    CHECK(a.mean_um <= a.max_um);
+    double total_emp = 0, total_gauss = 0;
+    for (const auto& band : a.bands) total_emp += band.probability_empirical, total_gauss += band.probability_gaussian;
+    CHECK(total_emp == Approx(1.0));
+    CHECK(total_gauss == Approx(1.0));
+    CHECK(a.bands.size() == 7);
+    CHECK(*a.bands[0].reduction_percent == Approx(100.0 * (1.0 - a.nominal_um / a.baseline_um)));
+    CHECK_FALSE(a.bands[6].reduction_percent);
+    // Another seed draws other samples.
+    s.seed = 8;
+    const auto c = reliability::run_reliability(cc.problem, cc.problem.design(kNominal), s);
+    CHECK(c.samples[0].error != a.samples[0].error);
+}
+
+TEST_CASE("the standard error of the mean falls like 1 over sqrt(N): 100 against 400 samples", "[reliability][montecarlo][convergence]") {
+    // SEM = s/sqrt(N): the ratio SEM(100)/SEM(400) = 2 s(100)/s(400). The sample std of a skewed p-p
+    // distribution fluctuates by ~10 % at N = 100, so the stated tolerance is 2 within [1.6, 2.5];
+    // with the seed fixed the first 100 samples of the 400-sample run are those of the 100-sample run.
+    CheapCase cc;
+    reliability::ReliabilitySettings s;
+    s.seed = 11;
+    s.samples = 100;
+    const auto a = reliability::run_reliability(cc.problem, cc.problem.design(kNominal), s);
+    s.samples = 400;
+    const auto b = reliability::run_reliability(cc.problem, cc.problem.design(kNominal), s);
+    for (std::size_t k = 0; k < 100; ++k) CHECK(a.samples[k].peak_to_peak_um == b.samples[k].peak_to_peak_um);
+    const double ratio = a.sem_um / b.sem_um;
+    INFO("SEM(100) = " << a.sem_um << ", SEM(400) = " << b.sem_um << ", ratio " << ratio);
+    CHECK(ratio > 1.6);
+    CHECK(ratio < 2.5);
+    CHECK(std::abs(a.mean_um - b.mean_um) < 4 * a.sem_um);
+}
+
+namespace {
+/// Case D on the coarse mesh and a result.json of `design` for it (as gearopt optimize writes it).
+std::string write_case_and_result(const test::TempDir& tmp, std::string& result_path, int pinion_teeth_in_result = 0,
+                                  const std::string& result_name = "result.json") {
+    const std::string cfg = tmp.write(
+        "case_d.toml", test::read_file(test::source_path("configs/paper_case_d.toml")) + "\n[fem]\nrefinement = 0.5\n");
+    const io::Case c = io::load_case(cfg);
+    constexpr double rad = 3.14159265358979323846 / 180.0;
+    ReliefDesign d;
+    d.pinion = {kNominal[0] * rad, kNominal[1], kNominal[2] * rad, kNominal[3]};
+    d.gear = {kNominal[4] * rad, kNominal[5], kNominal[6] * rad, kNominal[7]};
+    nlohmann::json j;
+    j["config"] = cfg;
+    j["relief"] = io::relief_json(d, c.geometry);
+    j["geometry"] = io::geometry_json(c.geometry);
+    if (pinion_teeth_in_result) j["geometry"]["pinion"]["teeth"] = pinion_teeth_in_result;
+    j["torque_Nmm"] = c.config.pair.torque_Nmm;
+    result_path = tmp.write(result_name, j.dump(2));
+    return cfg;
+}
+}  // namespace
+
+TEST_CASE("gearopt reliability writes its report, CSV and plots", "[reliability][cli]") {
+    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
+    test::TempDir tmp;
+    std::string result, out;
+    write_case_and_result(tmp, result);
+    const std::string dir = (tmp.path / "rel").string();
+    REQUIRE(test::run_gearopt("reliability " + result + " --samples 20 --seed 3 --out " + dir, out, tmp) == 0);
+    CHECK_THAT(out, Contains("Table 6") && Contains("most sensitive parameter") && Contains("sigma 0.6080 um, 0.1216 deg"));
+    for (const char* f : {"reliability.json", "samples.csv", "histogram.gp", "bands.gp", "sensitivity.gp"})
+        CHECK(std::filesystem::exists(std::filesystem::path(dir) / f));
+    const auto j = nlohmann::json::parse(test::read_file(dir + "/reliability.json"));
+    CHECK(j["samples"].get<int>() == 20);
+    CHECK(j["sigma"]["mag_um"].get<double>() == Approx(0.6080).margin(5e-5));
+    CHECK(j["bands"].size() == 7);
+    CHECK(j["bands"][0]["increase_percent"].get<std::string>() == "<0");
+    CHECK(j["bands"][6]["reduction_percent"].is_null());
+    CHECK(j["std_um"].get<double>() > 0);
+}
+
+TEST_CASE("gearopt reliability refuses bad input with exit 2 and writes nothing", "[reliability][cli][input]") {
+    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
+    test::TempDir tmp;
+    std::string result, other, out;
+    write_case_and_result(tmp, result);
+    write_case_and_result(tmp, other, 30, "other.json");  // recorded geometry of a 30-tooth pinion
+    const std::string dir = (tmp.path / "rel").string();
+    struct Bad {
+        std::string args, message;
+    };
+    const std::vector<Bad> bad{
+        {result + " --tol-mag-um 0", "--tol-mag-um = 0 violates the rule: tolerance > 0"},
+        {result + " --tol-roll-deg -0.1", "--tol-roll-deg = -0.1 violates the rule: tolerance > 0"},
+        {result + " --within 1", "--within = 1 violates the rule: 0 < within < 1"},
+        {result + " --within 0", "--within = 0 violates"},
+        {result + " --samples 1", "--samples = 1 violates the rule: samples >= 2"},
+        {other, "geometry.pinion.teeth = 30 violates the rule: the result must come from the gear pair of"},
+        {result + " --config " + test::source_path("configs/fzg_c14.toml"), "geometry.pinion.teeth = 28 violates the rule: the result must come from the gear pair"},
+    };
+    for (const auto& b : bad) {
+        INFO(b.args);
+        CHECK(test::run_gearopt("reliability " + b.args + " --out " + dir, out, tmp) == 2);
+        CHECK_THAT(out, Contains(b.message));
+        CHECK_FALSE(std::filesystem::exists(dir));
+    }
+}
