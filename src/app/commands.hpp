@@ -20,6 +20,7 @@ Command register_ste(CLI::App& app);
 Command register_optimize(CLI::App& app);
 Command register_dynamics(CLI::App& app);
 Command register_reliability(CLI::App& app);
+Command register_bench(CLI::App& app);
 
 inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_geometry(app));
@@ -27,6 +28,7 @@ inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_optimize(app));
     list.push_back(register_dynamics(app));
     list.push_back(register_reliability(app));
+    list.push_back(register_bench(app));
 }
 
 }  // namespace gearopt::app

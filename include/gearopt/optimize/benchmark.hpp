@@ -1,0 +1,136 @@
+// Optimizer benchmark (gearopt bench): every method runs on the same exact evaluator for several seeds;
+// each run is the recorder's trace (best-so-far exact value and wall time after every exact
+// evaluation, all optimizer and surrogate overhead included). From the traces this file computes the
+// statistics of reference.md section 4: relative error against a best-known value at evaluation
+// budgets and at wall times (median and quartiles over seeds), evaluations and seconds to reach a
+// target, and the break-even exact-evaluation cost of the surrogate GA against the paper's GA.
+//
+// Conventions (stated once, used everywhere):
+//   - relative error = (best_so_far - best_known) / |best_known|; +inf before the first success;
+//   - at evaluation budget n, a run that planned a budget >= n but stopped earlier (GA cache hits,
+//     an NLopt stop) keeps its final value; a run whose planned budget is < n has no value (null);
+//   - at wall time t, a run that ended before t has no value (null): it did not run that long
+//     (carry_final = true instead keeps its final value: "what the budget gave by time t");
+//   - a median / quartile over seeds is defined only if every seed has a value and it is finite;
+//   - time / evaluations to a target: first trace entry with error <= target; the median is over
+//     the successful seeds only, reported with the success rate (successes / seeds).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gearopt/optimize/binary_ga.hpp"
+#include "gearopt/optimize/polish.hpp"
+#include "gearopt/optimize/problem.hpp"
+#include "gearopt/optimize/surrogate_ga.hpp"
+
+namespace gearopt::opt {
+
+/// A Problem whose every evaluation first sleeps `extra_ms` milliseconds: a documented simulation of an
+/// expensive external FE code (gearopt bench --extra-cost-ms). The value is the inner problem's.
+class DelayedProblem : public Problem {
+public:
+    DelayedProblem(const Problem& inner, double extra_ms) : inner_(inner), extra_ms_(extra_ms) {}
+    [[nodiscard]] std::size_t dimension() const override { return inner_.dimension(); }
+    [[nodiscard]] Bounds bounds() const override { return inner_.bounds(); }
+    [[nodiscard]] std::optional<double> evaluate(std::span<const double> x) const override;
+    [[nodiscard]] std::string name() const override { return inner_.name(); }
+
+private:
+    const Problem& inner_;
+    double extra_ms_;
+};
+
+/// One run of one method with one seed.
+struct BenchRun {
+    std::string method;
+    std::uint64_t seed = 0;
+    std::size_t budget = 0;            ///< planned exact evaluations
+    std::size_t generations = 0;       ///< GA generations after the initial population (0 if not a GA)
+    std::vector<TraceEntry> trace;     ///< every exact evaluation of the run
+    std::vector<double> best_x;        ///< best exactly evaluated point (empty if none)
+    double best_value = 0.0;           ///< +inf if none
+};
+
+// ---- statistics on traces (pure functions) ----
+
+[[nodiscard]] double relative_error(double value, double best_known);
+/// Best-so-far after `n` exact evaluations (convention above); nullopt if the run's budget is < n.
+[[nodiscard]] std::optional<double> best_at_evaluations(const BenchRun& run, std::size_t n);
+/// Best-so-far at wall time t [s] (+inf if no success yet); nullopt if the run ended before t, unless
+/// carry_final (then its final value).
+[[nodiscard]] std::optional<double> best_at_seconds(const BenchRun& run, double t, bool carry_final = false);
+
+/// Median and quartiles (linear interpolation between order statistics, "type 7").
+struct Quartiles {
+    double q25 = 0.0, median = 0.0, q75 = 0.0;
+};
+/// nullopt if `values` is empty or one of them is nullopt or non-finite.
+[[nodiscard]] std::optional<Quartiles> quartiles(std::span<const std::optional<double>> values);
+
+/// Relative-error quartiles over runs at a budget / a wall time.
+[[nodiscard]] std::optional<Quartiles> error_at_evaluations(std::span<const BenchRun> runs, std::size_t n,
+                                                            double best_known);
+[[nodiscard]] std::optional<Quartiles> error_at_seconds(std::span<const BenchRun> runs, double t, double best_known,
+                                                        bool carry_final = false);
+
+/// The first trace entry whose relative error is <= target.
+struct TargetHit {
+    std::size_t evaluations = 0;
+    double seconds = 0.0;
+};
+[[nodiscard]] std::optional<TargetHit> first_hit(const BenchRun& run, double target, double best_known);
+
+struct TargetStats {
+    std::optional<double> median_evaluations;  ///< over successful runs; nullopt if none
+    std::optional<double> median_seconds;
+    double success_rate = 0.0;                 ///< successes / runs
+};
+[[nodiscard]] TargetStats target_stats(std::span<const BenchRun> runs, double target, double best_known);
+
+// ---- break-even of the surrogate GA against the paper's GA ----
+
+/// Wall time of a run beyond its exact evaluations: seconds - evaluations * eval_seconds (>= 0).
+[[nodiscard]] double overhead_seconds(const BenchRun& run, double eval_seconds);
+
+struct BreakEven {
+    double target = 0.0;                    ///< relative error used
+    std::string target_rule;                ///< "1 %" or why another level was used
+    std::optional<double> surrogate_evaluations, ga_evaluations;  ///< medians to the target
+    std::optional<double> surrogate_overhead_s, ga_overhead_s;    ///< median overhead up to the target
+    std::optional<double> surrogate_overhead_per_generation_ms;   ///< whole runs
+    std::optional<double> eval_ms;          ///< the exact-evaluation cost above which the surrogate wins
+    std::string note;                       ///< why eval_ms is null, or how it was derived
+};
+/// Model: time to target = E * c + O, with E evaluations and O overhead up to the target (medians over
+/// successful seeds), c the cost of one exact evaluation. The surrogate wins for
+/// c > (O_s - O_g) / (E_g - E_s) when E_s < E_g; 0 if it also has less overhead; null if E_s >= E_g.
+/// Target: 1 % if both methods reach it in at least half their seeds, else the larger of the two final
+/// median errors (both reach it in median).
+[[nodiscard]] BreakEven break_even(std::span<const BenchRun> surrogate, std::span<const BenchRun> ga,
+                                   double best_known, double eval_seconds);
+
+// ---- the methods ----
+
+/// Method names in their canonical order (pagmo-* only when built with pagmo2).
+[[nodiscard]] std::vector<std::string> benchmark_methods();
+/// Methods that exist in the issue but are not built here, each with the reason.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> skipped_methods();
+
+struct BenchSettings {
+    GaOptions ga;                  ///< the paper's GA (case D); n_iter and seed are set per run
+    SurrogateGaOptions surrogate;  ///< n_iter and seed set per run
+    PolishOptions polish;          ///< +polish variants; max_evaluations set per run
+    double polish_fraction = 0.2;  ///< share of the budget given to the polish in "+polish" methods
+    unsigned threads = 1;          ///< evaluation threads of the GA populations
+};
+
+/// Runs `method` with `seed` on `problem` for at most `budget` exact evaluations. Deterministic per
+/// seed (wall times aside). Throws InputError for an unknown method or a budget too small for it.
+[[nodiscard]] BenchRun run_method(const Problem& problem, const std::string& method, std::uint64_t seed,
+                                  std::size_t budget, const BenchSettings& settings);
+
+}  // namespace gearopt::opt

@@ -1,0 +1,125 @@
+// Statistics of gearopt bench on synthetic traces (no gear evaluator): values at budgets and wall times,
+// quartiles, evaluations / time to a target, null when not reached, break-even arithmetic.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "gearopt/common/error.hpp"
+#include "gearopt/optimize/benchmark.hpp"
+#include "gearopt/optimize/test_problems.hpp"
+
+using namespace gearopt::opt;
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A run whose evaluation i (1-based) has best-so-far values[i-1] and time i * dt.
+BenchRun synthetic(std::vector<double> best, double dt, std::size_t budget, std::size_t generations = 0) {
+    BenchRun r;
+    r.budget = budget;
+    r.generations = generations;
+    for (std::size_t i = 0; i < best.size(); ++i)
+        r.trace.push_back(TraceEntry{i + 1, best[i], std::isfinite(best[i]), best[i], double(i + 1) * dt});
+    return r;
+}
+}  // namespace
+
+TEST_CASE("bench: best-so-far at evaluation budgets, final value kept up to the planned budget", "[optimize][bench]") {
+    const BenchRun r = synthetic({kInf, 5.0, 4.0, 2.0}, 0.1, 6);
+    CHECK(*best_at_evaluations(r, 1) == kInf);
+    CHECK(*best_at_evaluations(r, 2) == 5.0);
+    CHECK(*best_at_evaluations(r, 4) == 2.0);
+    CHECK(*best_at_evaluations(r, 6) == 2.0);  // stopped early (cache hits): final value
+    CHECK_FALSE(best_at_evaluations(r, 7));    // beyond the planned budget: null
+    CHECK_FALSE(best_at_evaluations(r, 0));
+}
+
+TEST_CASE("bench: best-so-far at wall times, null after the run ended", "[optimize][bench]") {
+    const BenchRun r = synthetic({kInf, 5.0, 4.0, 2.0}, 0.1, 4);
+    CHECK(*best_at_seconds(r, 0.05) == kInf);
+    CHECK(*best_at_seconds(r, 0.25) == 5.0);
+    CHECK(*best_at_seconds(r, 0.4) == 2.0);
+    CHECK_FALSE(best_at_seconds(r, 0.41));
+    CHECK(*best_at_seconds(r, 0.41, true) == 2.0);  // carry_final: the final value
+}
+
+TEST_CASE("bench: quartiles interpolate and are null on a missing or infinite value", "[optimize][bench]") {
+    const std::vector<std::optional<double>> v{4.0, 1.0, 3.0, 2.0, 5.0};
+    const auto q = quartiles(v);
+    REQUIRE(q);
+    CHECK(q->median == Approx(3.0));
+    CHECK(q->q25 == Approx(2.0));
+    CHECK(q->q75 == Approx(4.0));
+    const std::vector<std::optional<double>> even{1.0, 2.0};
+    CHECK(quartiles(even)->median == Approx(1.5));
+    const std::vector<std::optional<double>> missing{1.0, std::nullopt};
+    CHECK_FALSE(quartiles(missing));
+    const std::vector<std::optional<double>> inf{1.0, kInf};
+    CHECK_FALSE(quartiles(inf));
+    CHECK_FALSE(quartiles(std::vector<std::optional<double>>{}));
+}
+
+TEST_CASE("bench: relative error quartiles over seeds at budgets and times", "[optimize][bench]") {
+    const std::vector<BenchRun> runs{synthetic({3.0, 2.0, 1.5}, 0.1, 3), synthetic({4.0, 1.0, 1.0}, 0.2, 3),
+                                     synthetic({2.0, 2.0, 1.2}, 0.1, 3)};
+    const auto e2 = error_at_evaluations(runs, 2, 1.0);
+    REQUIRE(e2);
+    CHECK(e2->median == Approx(1.0));  // errors 1, 0, 1
+    CHECK(e2->q25 == Approx(0.5));
+    CHECK_FALSE(error_at_evaluations(runs, 4, 1.0));
+    const auto t = error_at_seconds(runs, 0.25, 1.0);  // errors 1, 3, 1
+    REQUIRE(t);
+    CHECK(t->median == Approx(1.0));
+    CHECK(t->q75 == Approx(2.0));
+    CHECK_FALSE(error_at_seconds(runs, 0.5, 1.0));  // two runs ended at 0.3 s
+    CHECK(error_at_seconds(runs, 0.3, 1.0));
+    CHECK(relative_error(1.1, 1.0) == Approx(0.1));
+    CHECK(relative_error(kInf, 1.0) == kInf);
+}
+
+TEST_CASE("bench: evaluations and seconds to a target, success rate, null when never reached", "[optimize][bench]") {
+    const std::vector<BenchRun> runs{synthetic({3.0, 1.04, 1.0}, 0.1, 3), synthetic({2.0, 1.2, 1.1}, 0.1, 3),
+                                     synthetic({1.01, 1.0, 1.0}, 0.5, 3)};
+    const auto h = first_hit(runs[0], 0.05, 1.0);
+    REQUIRE(h);
+    CHECK(h->evaluations == 2);
+    CHECK(h->seconds == Approx(0.2));
+    CHECK_FALSE(first_hit(runs[1], 0.05, 1.0));
+    const TargetStats s = target_stats(runs, 0.05, 1.0);
+    CHECK(s.success_rate == Approx(2.0 / 3.0));
+    CHECK(*s.median_evaluations == Approx(1.5));  // hits at 2 and 1
+    CHECK(*s.median_seconds == Approx(0.35));     // 0.2 and 0.5
+    const TargetStats none = target_stats(runs, 0.01, 0.9);  // best error 0.11
+    CHECK_FALSE(none.median_evaluations);
+    CHECK_FALSE(none.median_seconds);
+    CHECK(none.success_rate == 0.0);
+}
+
+TEST_CASE("bench: break-even cost from evaluations and overheads to the target", "[optimize][bench]") {
+    // Surrogate: 1 % at evaluation 2, time 2.0 s -> overhead 2.0 - 2 * 0.001 = 1.998 s.
+    // GA: 1 % at evaluation 5, time 0.005 s -> overhead 0. c* = 1.998 / (5 - 2) s = 666 ms.
+    std::vector<BenchRun> s{synthetic({2.0, 1.0, 1.0}, 1.0, 3, 2)};
+    std::vector<BenchRun> g{synthetic({3.0, 2.0, 2.0, 2.0, 1.0}, 0.001, 5, 4)};
+    const BreakEven b = break_even(s, g, 1.0, 0.001);
+    CHECK(b.target == 0.01);
+    REQUIRE(b.eval_ms);
+    CHECK(*b.eval_ms == Approx(1e3 * 1.998 / 3.0));
+    CHECK(*b.surrogate_overhead_per_generation_ms == Approx(1e3 * (3.0 - 0.003) / 2.0));
+    // The surrogate needs more evaluations: it never wins -> null.
+    std::vector<BenchRun> slow{synthetic({2.0, 2.0, 2.0, 2.0, 2.0, 1.0}, 1.0, 6, 2)};
+    CHECK_FALSE(break_even(slow, g, 1.0, 0.001).eval_ms);
+}
+
+TEST_CASE("bench: random search and an NLopt peer respect the budget and are deterministic per seed", "[optimize][bench]") {
+    const Sphere sphere(3);
+    BenchSettings bs;
+    for (const char* m : {"random-search", "nlopt-crs2", "nlopt-direct-l"}) {
+        const BenchRun a = run_method(sphere, m, 7, 120, bs), b = run_method(sphere, m, 7, 120, bs);
+        CHECK(a.trace.size() <= 120);
+        REQUIRE(a.trace.size() == b.trace.size());
+        CHECK(a.best_value == b.best_value);
+    }
+    CHECK_THROWS_AS(run_method(sphere, "no-such-method", 1, 100, bs), gearopt::InputError);
+}
