@@ -13,6 +13,7 @@
 #include <gearopt/optimize/gear_problem.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
+#include <gearopt/reliability/robust.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -74,7 +75,12 @@ int run_optimize(const OptimizeOptions& o) {
     std::cerr << "gearopt optimize: flank compliance of both gears (FE)...\n";
     const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, es);
     const double torque = c.config.pair.torque_Nmm;
-    const opt::GearReliefProblem problem(build.model, s.shape, s.objective, torque, s.max_magnitude_um);
+    const auto nominal = std::make_shared<const opt::GearReliefProblem>(build.model, s.shape, s.objective, torque, s.max_magnitude_um);
+    const opt::GearReliefProblem& problem = *nominal;
+    std::shared_ptr<const reliability::RobustReliefProblem> robust;
+    if (s.robust) robust = std::make_shared<const reliability::RobustReliefProblem>(nominal, *s.robust);
+    const opt::Problem& target = robust ? static_cast<const opt::Problem&>(*robust) : problem;
+    const std::string objective_name = robust ? "robust_mean_plus_k_std" : opt::to_string(s.objective);
     const contact::MeshModel& model = *build.model;
 
     // Baseline: the unmodified pair (one exact evaluation).
@@ -91,9 +97,9 @@ int run_optimize(const OptimizeOptions& o) {
         std::fprintf(stderr, "  %7.2f s\n", r.seconds);
     };
     s.surrogate.ga = s.ga;
-    std::cerr << "gearopt optimize: " << io::to_string(s.strategy) << " GA, objective " << opt::to_string(s.objective)
+    std::cerr << "gearopt optimize: " << io::to_string(s.strategy) << " GA, objective " << objective_name
               << ", baseline p-p " << base_sum.peak_to_peak_um << " um\n";
-    opt::EvaluationRecorder recorder(problem);
+    opt::EvaluationRecorder recorder(target);
     const opt::GaResult ga = s.strategy == io::Strategy::ga ? opt::run_ga(recorder, s.ga) : opt::run_surrogate_ga(recorder, s.surrogate);
     if (ga.status != opt::RunStatus::completed || ga.best_x.empty())
         throw NumericalError("the GA found no design whose evaluation succeeded (" + opt::to_string(ga.status) + ")");
@@ -111,14 +117,23 @@ int run_optimize(const OptimizeOptions& o) {
     const contact::SteEvaluation final_e = model.evaluate(design, torque);
     if (!final_e.ok()) throw NumericalError("the optimum's load sharing did not converge on re-evaluation");
     const contact::SteSummary fin = contact::summarize(model, final_e);
-    const double objective_value = problem.objective_of(final_e);
+    std::optional<reliability::RobustValue> robust_value;
+    double objective_value = problem.objective_of(final_e);
+    if (robust) {
+        robust_value = robust->statistics(best_x);
+        const auto v = robust->evaluate(best_x);
+        if (!robust_value || !v) throw NumericalError("the robust objective of the optimum failed on re-evaluation");
+        objective_value = *v;
+    }
     if (objective_value != best)
         throw NumericalError("certification failed: re-evaluation gave " + io::num(objective_value, 17) + " instead of " +
                              io::num(best, 17));
     std::size_t predictions = 0;
     for (const auto& h : ga.history)
         if (h.surrogate) predictions += h.surrogate->novel_candidates;
-    const std::size_t exact = recorder.evaluations() + 2;  // + baseline and final re-evaluation
+    // + baseline and final re-evaluation; a robust evaluation is M exact STE evaluations
+    const std::size_t exact = recorder.evaluations() + 2;
+    const std::size_t ste_evaluations = recorder.evaluations() * (robust ? s.robust->samples : 1) + 2;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     const double reduction = 100.0 * (1.0 - fin.peak_to_peak_um / base_sum.peak_to_peak_um);
 
@@ -132,12 +147,19 @@ int run_optimize(const OptimizeOptions& o) {
                   base_sum.peak_to_peak_um, fin.peak_to_peak_um, reduction);
     std::cout << b;
     std::snprintf(b, sizeof b, "  objective %s = %.6f um; %zu exact evaluations (polish %zu), %zu surrogate predictions, %.1f s\n",
-                  opt::to_string(s.objective).c_str(), objective_value, exact, pol.evaluations, predictions, wall);
+                  objective_name.c_str(), objective_value, exact, pol.evaluations, predictions, wall);
     std::cout << b;
 
     nlohmann::json j;
     j["relief"] = io::relief_json(design, c.geometry);
-    j["objective"] = {{"name", opt::to_string(s.objective)}, {"value", objective_value}};
+    j["objective"] = {{"name", objective_name}, {"value", objective_value}};
+    if (robust) {
+        j["robust"] = {{"samples", static_cast<long long>(s.robust->samples)}, {"k", s.robust->k},
+                       {"seed", static_cast<long long>(s.robust->seed)}, {"mean_um", robust_value->mean_um},
+                       {"std_um", robust_value->std_um}, {"tol_mag_um", s.robust->tolerance.mag_tol_um},
+                       {"tol_roll_deg", s.robust->tolerance.roll_tol_deg}, {"within", s.robust->tolerance.within}};
+    }
+    j["ste_evaluations"] = static_cast<long long>(ste_evaluations);
     j["ste_peak_to_peak_um"] = fin.peak_to_peak_um;
     j["ste_mean_um"] = fin.mean_um;
     j["harmonic_objective_um"] = fin.harmonic_objective_um;

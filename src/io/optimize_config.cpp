@@ -91,6 +91,21 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                                                     "0 < initial_step <= 0.5 (scaled units)");
         r.finish();
     }
+    if (const toml::table* t = config.document["robust"].as_table()) {
+        TableReader r(f, *t, "robust");
+        reliability::RobustSettings rs;
+        rs.samples = static_cast<std::size_t>(r.integer_or("samples", 16, [](long long v) { return v >= 2 && v <= 10000; }, "2 <= samples <= 10000"));
+        rs.k = r.number_or("k", 1.0, [](double v) { return v >= 0 && v <= 10; }, "0 <= k <= 10");
+        rs.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, [](long long v) { return v >= 0; }, "seed >= 0"));
+        rs.tolerance.mag_tol_um = r.number_or("tol_mag_um", 1.0, [](double v) { return v > 0; }, "tolerance > 0 um");
+        rs.tolerance.roll_tol_deg = r.number_or("tol_roll_deg", 0.2, [](double v) { return v > 0; }, "tolerance > 0 deg");
+        rs.tolerance.within = r.number_or("within", 0.9, [](double v) { return v > 0 && v < 1; }, "0 < within < 1");
+        r.finish();
+        backstop(f, [&] { rs.validate("[robust]"); });
+        require(s.objective == opt::GearObjective::peak_to_peak, f, "optimizer.objective", "\"harmonics\"",
+                "the rule: the robust objective is built on the peak-to-peak");
+        s.robust = rs;
+    }
     s.surrogate.ga = s.ga;
     require(s.surrogate.exact_per_generation <= s.ga.n_pop - 1, f, "surrogate.exact_per_generation",
             s.surrogate.exact_per_generation, "the rule: at most population − 1 = " + std::to_string(s.ga.n_pop - 1));

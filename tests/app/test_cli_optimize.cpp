@@ -91,3 +91,21 @@ TEST_CASE("invalid optimizer options are refused with field, value and rule", "[
         CHECK_FALSE(std::filesystem::exists(dir));
     }
 }
+
+TEST_CASE("the robust objective runs through optimize and is certified", "[app][cli][optimize][robust]") {
+    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
+    test::TempDir tmp;
+    const std::string cfg = short_case_d(tmp, "\\[optimizer\\]", "[robust]\nsamples = 4\nk = 1.0\n\n[optimizer]");
+    std::string out;
+    const std::string dir = (tmp.path / "rob").string();
+    REQUIRE(test::run_gearopt("optimize " + cfg + " --seed 2 --out " + dir, out, tmp) == 0);
+    const auto r = nlohmann::json::parse(test::read_file(dir + "/result.json"));
+    CHECK(r["objective"]["name"].get<std::string>() == "robust_mean_plus_k_std");
+    const double mean = r["robust"]["mean_um"].get<double>(), sd = r["robust"]["std_um"].get<double>();
+    CHECK(std::abs(r["objective"]["value"].get<double>() - (mean + sd)) < 1e-12 * mean);
+    CHECK(r["ste_evaluations"].get<long long>() == 4 * (r["exact_evaluations"].get<long long>() - 2) + 2);
+    // A bad [robust] value is refused like any other key.
+    const std::string bad = short_case_d(tmp, "\\[optimizer\\]", "[robust]\nsamples = 1\n\n[optimizer]");
+    CHECK(test::run_gearopt("optimize " + bad + " --out " + (tmp.path / "bad").string(), out, tmp) == 2);
+    CHECK_THAT(out, Contains("robust.samples = 1"));
+}

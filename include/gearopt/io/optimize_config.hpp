@@ -7,6 +7,9 @@
 #include <gearopt/optimize/gear_problem.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
+#include <gearopt/reliability/robust.hpp>
+
+#include <optional>
 
 #include <string>
 
@@ -24,6 +27,9 @@ struct OptimizeSettings {
     opt::GaOptions ga;                          ///< the paper's GA (also the surrogate GA's operators)
     opt::SurrogateGaOptions surrogate;          ///< its .ga is copied from `ga` when read
     opt::PolishOptions polish_options;
+    /// [robust]: optimise mean + k·std of the peak-to-peak under the tolerance model (common random
+    /// numbers, M samples per design) instead of the nominal objective.
+    std::optional<reliability::RobustSettings> robust;
 };
 
 /// Reads and validates the sections; absent keys keep their defaults. Errors name the file, key,
