@@ -5,6 +5,7 @@
 #include <gearopt/geometry/profile.hpp>
 
 #include <chrono>
+#include <dlfcn.h>
 #include <cmath>
 #include <exception>
 #include <thread>
@@ -229,8 +230,20 @@ SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm)
     return out;
 }
 
+namespace {
+/// The two gears are factorized in two threads; a multithreaded BLAS (OpenBLAS) would start its own
+/// threads inside each and oversubscribe the cores. Ask it for one thread when it offers the call
+/// (looked up at run time, so the reference BLAS, which has no threads, works the same).
+void use_single_threaded_blas() {
+    using SetThreads = void (*)(int);
+    static const auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    if (set) set(1);
+}
+}  // namespace
+
 MeshModelBuild build_mesh_model(const PairGeometry& g, const EvaluatorSettings& s) {
     const auto t0 = std::chrono::steady_clock::now();
+    use_single_threaded_blas();
     const std::optional<std::string> cache = s.use_cache ? std::optional<std::string>(s.cache_dir) : std::nullopt;
     fem::FlankCompliance c1, c2;
     std::exception_ptr error;
