@@ -159,9 +159,14 @@ ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const Re
         s.correlation = pearson(x, y);
         st.sensitivity.push_back(s);
     }
+    // Rank by the one-at-a-time index; where no single ±σ change moves the p-p (all indices equal, e.g.
+    // at a flat optimum), the correlation over the joint samples decides.
+    const auto corr = [](const Sensitivity& s) { return std::isfinite(s.correlation) ? std::abs(s.correlation) : 0.0; };
     st.most_sensitive = static_cast<std::size_t>(
         std::max_element(st.sensitivity.begin(), st.sensitivity.end(),
-                         [](const Sensitivity& a, const Sensitivity& b) { return a.index_um < b.index_um; }) -
+                         [&](const Sensitivity& a, const Sensitivity& b) {
+                             return a.index_um < b.index_um || (a.index_um == b.index_um && corr(a) < corr(b));
+                         }) -
         st.sensitivity.begin());
     return st;
 }
