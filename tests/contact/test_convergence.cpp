@@ -16,30 +16,13 @@
 #include <string>
 
 using namespace gearopt;
+using test::model_of;
+using test::strong_relief;
 
 namespace {
 io::Case paper_case() { return io::load_case(test::source_path("configs/paper_case_a.toml")); }
 
-std::shared_ptr<const contact::MeshModel> model_of(const io::Case& c, double refinement, int positions,
-                                                   double depth_mm = 1.0) {
-    auto s = test::test_settings(c, refinement);
-    s.contact.positions = positions;
-    s.compliance.reference_depth_mm = depth_mm;
-    return contact::build_mesh_model(c.geometry, s).model;
-}
 
-/// Strong linear relief on both gears (Harris): tip relief from the single/double-contact boundary,
-/// root relief half of it from the other boundary.
-ReliefDesign strong_relief(const PairGeometry& g, double mag_um) {
-    ReliefDesign d;
-    d.shape = ReliefShape::linear;
-    const double xiB1 = g.B / g.pinion.rb, xiD1 = g.D / g.pinion.rb;
-    const double xiB2 = (g.T1T2 - g.D) / g.gear.rb, xiD2 = (g.T1T2 - g.B) / g.gear.rb;
-    d.pinion = {std::max(xiD1, g.roll1.pitch), mag_um, std::min(xiB1, g.roll1.pitch), 0.5 * mag_um};
-    d.gear = {std::max(xiD2, g.roll2.pitch), mag_um, std::min(xiB2, g.roll2.pitch), 0.5 * mag_um};
-    validate_relief(d, g, "test");
-    return d;
-}
 
 struct SteFigures {
     double pp = 0, mean = 0;

@@ -12,28 +12,14 @@
 #include <numbers>
 
 using namespace gearopt;
+using test::model_of;
+using test::strong_relief;
 using Catch::Matchers::Contains;
 
 namespace {
 io::Case load(const std::string& rel) { return io::load_case(test::source_path(rel)); }
 
-std::shared_ptr<const contact::MeshModel> model_of(const io::Case& c, double refinement, int positions = 64) {
-    auto s = test::test_settings(c, refinement);
-    s.contact.positions = positions;
-    return contact::build_mesh_model(c.geometry, s).model;
-}
 
-/// A strong linear relief on both gears: long tip relief from the single-contact boundary (Harris).
-ReliefDesign strong_relief(const PairGeometry& g, double mag_um) {
-    ReliefDesign d;
-    d.shape = ReliefShape::linear;
-    const double xiB1 = g.B / g.pinion.rb, xiD1 = g.D / g.pinion.rb;
-    const double xiB2 = (g.T1T2 - g.D) / g.gear.rb, xiD2 = (g.T1T2 - g.B) / g.gear.rb;  // gear's own B, D
-    d.pinion = {std::max(xiD1, g.roll1.pitch), mag_um, std::min(xiB1, g.roll1.pitch), 0.5 * mag_um};
-    d.gear = {std::max(xiD2, g.roll2.pitch), mag_um, std::min(xiB2, g.roll2.pitch), 0.5 * mag_um};
-    validate_relief(d, g, "test");
-    return d;
-}
 
 void check_invariants(const contact::SteEvaluation& e) {
     REQUIRE(e.ok());
