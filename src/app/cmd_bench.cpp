@@ -336,9 +336,9 @@ int run_bench(const BenchOptions& o) {
     }
 
     // ---- plots: median relative error per method (log axes, floor kPlotFloor) ----
-    io::PlotSpec pe{"Median relative error vs exact evaluations (" + std::to_string(seeds) + " seeds)", "exact evaluations",
+    io::PlotSpec pe{"Relative error vs exact evaluations: median, band q25-q75 (" + std::to_string(seeds) + " seeds)", "exact evaluations",
                     "relative error to best-known", {}, false, true, true, "set key outside right\nset yrange [1e-4:*]\nset format y '10^{%L}'", 1100, 600};
-    io::PlotSpec pt{"Median relative error vs wall time (" + std::to_string(seeds) + " seeds, all overhead included)",
+    io::PlotSpec pt{"Relative error vs wall time: median, band q25-q75 (" + std::to_string(seeds) + " seeds, all overhead included)",
                     "wall time [s]", "relative error to best-known", {}, false, true, true, "set key outside right\nset yrange [1e-4:*]\nset format y '10^{%L}'", 1100, 600};
     double t_min = 1e300, t_max = 0.0;
     for (const auto& m : methods)
@@ -349,22 +349,30 @@ int run_bench(const BenchOptions& o) {
         const std::string& m = methods[mi];
         const auto& rs = runs[m];
         // gnuplot cycles 8 colours: the dash pattern tells methods of the same colour apart.
-        const std::string style = "lines lw 2 dt " + std::to_string(1 + mi / 8);
+        const std::string colour = " lt " + std::to_string(1 + mi % 8);
+        const std::string style = "lines lw 2 dt " + std::to_string(1 + mi / 8) + colour;
+        const std::string band_style = "filledcurves fs transparent solid 0.12 noborder" + colour;
         io::Series se{m, {}, {}, style}, st{m, {}, {}, style};
+        io::Series be{"", {}, {}, band_style}, bt{"", {}, {}, band_style};  // quartile bands [q25, q75]
         std::size_t last = 0;
         for (int i = 0; i <= 120; ++i) {
             const auto n = static_cast<std::size_t>(std::round(std::pow(double(budget), i / 120.0)));
             if (n == last) continue;
             last = n;
-            if (const auto q = opt::error_at_evaluations(rs, n, best_known))
+            if (const auto q = opt::error_at_evaluations(rs, n, best_known)) {
                 se.x.push_back(double(n)), se.y.push_back(std::max(kPlotFloor, q->median));
+                be.x.push_back(double(n)), be.y.push_back(std::max(kPlotFloor, q->q25)), be.y_high.push_back(std::max(kPlotFloor, q->q75));
+            }
         }
         for (int i = 0; i <= 120; ++i) {
             const double t = t_min * std::pow(t_max / t_min, i / 120.0);
-            if (const auto q = opt::error_at_seconds(rs, t, best_known)) st.x.push_back(t), st.y.push_back(std::max(kPlotFloor, q->median));
+            if (const auto q = opt::error_at_seconds(rs, t, best_known)) {
+                st.x.push_back(t), st.y.push_back(std::max(kPlotFloor, q->median));
+                bt.x.push_back(t), bt.y.push_back(std::max(kPlotFloor, q->q25)), bt.y_high.push_back(std::max(kPlotFloor, q->q75));
+            }
         }
-        if (!se.x.empty()) pe.series.push_back(se);
-        if (!st.x.empty()) pt.series.push_back(st);
+        if (!se.x.empty()) pe.series.push_back(be), pe.series.push_back(se);
+        if (!st.x.empty()) pt.series.push_back(bt), pt.series.push_back(st);
     }
     io::write_plot(out.file("error_vs_evaluations"), pe);
     io::write_plot(out.file("error_vs_seconds"), pt);

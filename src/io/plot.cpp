@@ -24,12 +24,17 @@ bool write_plot(const std::filesystem::path& stem, const PlotSpec& spec) {
     for (size_t k = 0; k < spec.series.size(); ++k) {
         gp << "$d" << k << " << EOD\n";
         const auto& s = spec.series[k];
-        for (size_t i = 0; i < s.x.size(); ++i) gp << num(s.x[i], 9) << " " << num(s.y[i], 9) << "\n";
+        for (size_t i = 0; i < s.x.size(); ++i) {
+            gp << num(s.x[i], 9) << " " << num(s.y[i], 9);
+            if (!s.y_high.empty()) gp << " " << num(s.y_high[i], 9);
+            gp << "\n";
+        }
         gp << "EOD\n";
     }
     gp << "plot ";
     for (size_t k = 0; k < spec.series.size(); ++k)
-        gp << (k ? ", " : "") << "$d" << k << " using 1:2 with " << spec.series[k].style << " title \""
+        gp << (k ? ", " : "") << "$d" << k << (spec.series[k].y_high.empty() ? " using 1:2" : " using 1:2:3") << " with "
+           << spec.series[k].style << " title \""
            << spec.series[k].title << "\"";
     gp << "\n";
     std::filesystem::path script = stem;

@@ -12,6 +12,7 @@ struct Series {
     std::string title;
     std::vector<double> x, y;
     std::string style = "lines";  ///< gnuplot "with" clause: lines, points, linespoints, boxes, ...
+    std::vector<double> y_high = {};  ///< optional upper edge of a band (style "filledcurves ..."); y is the lower
 };
 
 struct PlotSpec {
