@@ -252,6 +252,13 @@ int run_bench(const BenchOptions& o) {
         }
         std::sort(finals.begin(), finals.end());
         std::sort(secs.begin(), secs.end());
+        {  // Moré–Wild data profiles (seeds as the problem set)
+            const std::vector<double> kappas{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+            nlohmann::json dp = nlohmann::json::array();
+            for (double tau : {1e-1, 1e-2, 1e-3})
+                dp.push_back({{"tau", tau}, {"kappa", kappas}, {"fraction", opt::data_profile(rs, tau, best_known, 8, kappas)}});
+            mj["data_profile"] = dp;
+        }
         mj["median_final_value_um"] = finals[finals.size() / 2];
         mj["median_run_seconds"] = secs[secs.size() / 2];
         summary.add(row);

@@ -422,4 +422,33 @@ BenchRun run_method(const Problem& problem, const std::string& method, std::uint
     return run;
 }
 
+std::vector<double> data_profile(const std::vector<BenchRun>& runs, double tau, double best_known,
+                                 std::size_t dimension, const std::vector<double>& kappas) {
+    std::vector<double> out;
+    for (double kappa : kappas) {
+        const auto budget = static_cast<std::size_t>(std::floor(kappa * double(dimension + 1)));
+        std::size_t solved = 0;
+        for (const BenchRun& r : runs) {
+            if (r.trace.empty()) continue;
+            double f0 = std::numeric_limits<double>::infinity();
+            for (const TraceEntry& e : r.trace)
+                if (e.ok) {
+                    f0 = e.value;
+                    break;
+                }
+            if (!std::isfinite(f0)) continue;
+            const double threshold = best_known + tau * (f0 - best_known);
+            for (const TraceEntry& e : r.trace) {
+                if (e.evaluation > budget) break;
+                if (e.best_so_far <= threshold) {
+                    ++solved;
+                    break;
+                }
+            }
+        }
+        out.push_back(runs.empty() ? 0.0 : double(solved) / double(runs.size()));
+    }
+    return out;
+}
+
 }  // namespace gearopt::opt

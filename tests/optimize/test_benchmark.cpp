@@ -123,3 +123,15 @@ TEST_CASE("bench: random search and an NLopt peer respect the budget and are det
     }
     CHECK_THROWS_AS(run_method(sphere, "no-such-method", 1, 100, bs), gearopt::InputError);
 }
+
+TEST_CASE("bench: More-Wild data profile counts runs passing f <= f_L + tau (f_0 - f_L) within kappa (d + 1) evaluations", "[optimize][bench]") {
+    // d = 1: kappa (d + 1) = 2 kappa evaluations. f_L = 1.
+    const std::vector<BenchRun> runs{synthetic({11.0, 11.0, 2.0, 2.0, 1.05, 1.05}, 0.1, 6),  // tau 0.1 at eval 3, 0.01 never
+                                     synthetic({3.0, 1.01, 1.01, 1.01, 1.01, 1.01}, 0.1, 6),   // both taus at eval 2
+                                     synthetic({kInf, 5.0, 5.0, 5.0, 5.0, 5.0}, 0.1, 6)};      // f_0 = 5 (first success)
+    const std::vector<double> kappas{0.5, 1.0, 1.5, 3.0};
+    const auto p1 = data_profile(runs, 0.1, 1.0, 1, kappas);   // thresholds 2.0, 1.2, 1.4
+    const auto p2 = data_profile(runs, 0.01, 1.0, 1, kappas);  // thresholds 1.1, 1.02, 1.04
+    CHECK(p1 == std::vector<double>{0.0, 1.0 / 3, 2.0 / 3, 2.0 / 3});
+    CHECK(p2 == std::vector<double>{0.0, 1.0 / 3, 1.0 / 3, 2.0 / 3});
+}

@@ -58,6 +58,12 @@ struct BenchRun {
 // ---- statistics on traces (pure functions) ----
 
 [[nodiscard]] double relative_error(double value, double best_known);
+/// Moré–Wild data profile of one method over the problem set formed by its seeded runs: for each κ, the
+/// fraction of runs whose best-so-far passes the convergence test f <= f_L + τ (f_0 − f_L) within
+/// κ (d + 1) exact evaluations (d the dimension; f_L = best_known; f_0 = the run's first exact value,
+/// since population methods have no common start point).
+[[nodiscard]] std::vector<double> data_profile(const std::vector<BenchRun>& runs, double tau, double best_known,
+                                               std::size_t dimension, const std::vector<double>& kappas);
 /// Best-so-far after `n` exact evaluations (convention above); nullopt if the run's budget is < n.
 [[nodiscard]] std::optional<double> best_at_evaluations(const BenchRun& run, std::size_t n);
 /// Best-so-far at wall time t [s] (+inf if no success yet); nullopt if the run ended before t, unless
