@@ -43,6 +43,17 @@ std::optional<FlankFoot> flank_foot(const GearGeometry& g, const Eigen::Vector2d
     return FlankFoot{X.dot(n) - g.rb * t, t, n};
 }
 
+/// One body's share of the coupling between contact a (read) and contact b (loaded) on teeth k apart:
+/// flank or tip-corner points of that body; zero beyond the modelled neighbours.
+double body_compliance(const fem::FlankCompliance& C, int k, bool tip_a, bool tip_b, double xi_a, double xi_b,
+                       const Eigen::Vector2d& d_a, const Eigen::Vector2d& d_b) {
+    if (std::abs(k) > C.max_offset) return 0.0;
+    if (!tip_a && !tip_b) return C.normal(k, xi_a, xi_b);
+    if (!tip_a) return C.flank_per_tip(k, xi_a, d_b);
+    if (!tip_b) return C.tip_per_flank(k, d_a, xi_b);
+    return C.tip_per_tip(k, d_a, d_b);
+}
+
 /// Clockwise angle of the pinion tooth whose right involute passes through the line-of-action point at L.
 struct Placement {
     double psi1 = 0, psi2 = 0;
@@ -158,21 +169,11 @@ MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::Fl
             for (int q = 0; q < m; ++q) {
                 const Candidate &a = mp.candidates[p], &bq = mp.candidates[q];
                 const int k1 = a.pair - bq.pair, k2 = -k1;
-                double lam = 0;
-                if (std::abs(k1) <= c1_.max_offset) {
-                    const bool ta = a.kind == ContactKind::pinion_tip, tb = bq.kind == ContactKind::pinion_tip;
-                    lam += !ta && !tb ? c1_.normal(k1, a.xi1, bq.xi1)
-                           : !ta      ? c1_.flank_per_tip(k1, a.xi1, bq.d1)
-                           : !tb      ? c1_.tip_per_flank(k1, a.d1, bq.xi1)
-                                      : c1_.tip_per_tip(k1, a.d1, bq.d1);
-                }
-                if (std::abs(k2) <= c2_.max_offset) {
-                    const bool ta = a.kind == ContactKind::gear_tip, tb = bq.kind == ContactKind::gear_tip;
-                    lam += !ta && !tb ? c2_.normal(k2, a.xi2, bq.xi2)
-                           : !ta      ? c2_.flank_per_tip(k2, a.xi2, bq.d2)
-                           : !tb      ? c2_.tip_per_flank(k2, a.d2, bq.xi2)
-                                      : c2_.tip_per_tip(k2, a.d2, bq.d2);
-                }
+                const double lam =
+                    body_compliance(c1_, k1, a.kind == ContactKind::pinion_tip, bq.kind == ContactKind::pinion_tip,
+                                    a.xi1, bq.xi1, a.d1, bq.d1) +
+                    body_compliance(c2_, k2, a.kind == ContactKind::gear_tip, bq.kind == ContactKind::gear_tip,
+                                    a.xi2, bq.xi2, a.d2, bq.d2);
                 mp.compliance(p, q) = lam / b;
             }
         }
