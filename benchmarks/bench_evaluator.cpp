@@ -202,16 +202,6 @@ SteFigures ste_figures(const contact::MeshModel& m, const ReliefDesign& d, doubl
     return {s.peak_to_peak_um, s.mean_um};
 }
 
-/// Single-pair compliance at the operating pitch point [mm/N]: both bodies' FE part
-/// read on the diagonal at C plus the Hertz approach per unit load at W.
-double single_pair_compliance(const PairGeometry& g, const fem::FlankCompliance& c1, const fem::FlankCompliance& c2,
-                              double W) {
-    const double b = std::min(g.pinion.face_width, g.gear.face_width);
-    const double xi1 = g.C / g.pinion.rb, xi2 = (g.T1T2 - g.C) / g.gear.rb;
-    const double fe = (c1.normal(0, xi1, xi1) + c2.normal(0, xi2, xi2)) / b;
-    const contact::HertzContact h{b, {g.pinion.E, g.pinion.nu, g.C, c1.depth}, {g.gear.E, g.gear.nu, g.T1T2 - g.C, c2.depth}};
-    return fe + contact::hertz_approach(h, W).approach / W;
-}
 
 }  // namespace
 
@@ -505,7 +495,7 @@ int main(int argc, char** argv) {
             cs.reference_depth_mm = d;
             const auto c1 = fem::compute_flank_compliance(g.pinion, base.mesh, cs, cache);
             const auto c2 = fem::compute_flank_compliance(g.gear, base.mesh, cs, cache);
-            lam.push_back(single_pair_compliance(g, c1, c2, W));
+            lam.push_back(contact::pitch_point_pair_compliance(g, c1, c2, W));
         }
         const double b = std::min(g.pinion.face_width, g.gear.face_width);
         for (int i = 0; i < 3; ++i) {

@@ -274,6 +274,15 @@ MeshModelBuild build_mesh_model(const PairGeometry& g, const EvaluatorSettings& 
 
 namespace gearopt::contact {
 
+double pitch_point_pair_compliance(const PairGeometry& g, const fem::FlankCompliance& c1,
+                                   const fem::FlankCompliance& c2, double W) {
+    const double b = std::min(g.pinion.face_width, g.gear.face_width);
+    const double xi1 = g.C / g.pinion.rb, xi2 = (g.T1T2 - g.C) / g.gear.rb;
+    const double fe = (c1.normal(0, xi1, xi1) + c2.normal(0, xi2, xi2)) / b;
+    const HertzContact h{b, {g.pinion.E, g.pinion.nu, g.C, c1.depth}, {g.gear.E, g.gear.nu, g.T1T2 - g.C, c2.depth}};
+    return fe + hertz_approach(h, W).approach / W;
+}
+
 SteSummary summarize(const MeshModel& model, const SteEvaluation& e, int harmonic_count) {
     const PairGeometry& g = model.geometry();
     SteSummary s;

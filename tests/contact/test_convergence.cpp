@@ -36,16 +36,8 @@ SteFigures ste_of(const contact::MeshModel& m, const ReliefDesign& d, double T) 
 
 double rel_change(double fine, double base) { return std::abs(fine - base) / std::abs(base); }
 
-/// Single-pair compliance at the operating pitch point [mm/N]: both bodies' FE diagonal at C plus the
-/// Hertz approach per unit load at the design load W.
 double single_pair_compliance(const contact::MeshModel& m, double W) {
-    const PairGeometry& g = m.geometry();
-    const auto &c1 = m.pinion_compliance(), &c2 = m.gear_compliance();
-    const double b = std::min(g.pinion.face_width, g.gear.face_width);
-    const double xi1 = g.C / g.pinion.rb, xi2 = (g.T1T2 - g.C) / g.gear.rb;
-    const double fe = (c1.normal(0, xi1, xi1) + c2.normal(0, xi2, xi2)) / b;
-    const contact::HertzContact h{b, {g.pinion.E, g.pinion.nu, g.C, c1.depth}, {g.gear.E, g.gear.nu, g.T1T2 - g.C, c2.depth}};
-    return fe + contact::hertz_approach(h, W).approach / W;
+    return contact::pitch_point_pair_compliance(m.geometry(), m.pinion_compliance(), m.gear_compliance(), W);
 }
 }  // namespace
 

@@ -144,6 +144,12 @@ struct SteSummary {
     bool contact_loss = false;               ///< some position carries no load (zero torque) or fails
 };
 
+/// Compliance of one tooth pair at the operating pitch point [mm/N]: both bodies' FE part on the diagonal
+/// at C plus the Hertz approach per unit load at the load `load_N` (the reference-depth check of
+/// reference.md §2).
+double pitch_point_pair_compliance(const PairGeometry& g, const fem::FlankCompliance& pinion,
+                                   const fem::FlankCompliance& gear, double load_N);
+
 /// Summary of `e` (an evaluation of `model`); `harmonic_count` harmonics (≤ (N−1)/2).
 SteSummary summarize(const MeshModel& model, const SteEvaluation& e, int harmonic_count = 10);
 
