@@ -68,7 +68,7 @@ io::DesignDynamics analyse_design(const std::string& name, const std::string& so
     std::vector<double> k;
     for (double v : a.mesh_stiffness->samples_n_per_mm) k.push_back(1e3 * v);  // N/mm → N/m
     dyn::GearDynamicModel model(io::gear_pair_data(c.geometry, c.config.pair, k, s));
-    return {name, source, relief, *a.peak_to_peak_um, std::move(k), std::move(model), {}};
+    return {name, source, relief, e.peak_to_peak_um(), std::move(k), std::move(model), {}};
 }
 
 int run_dynamics(const DynamicsOptions& o) {

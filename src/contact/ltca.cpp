@@ -4,7 +4,10 @@
 #include <gearopt/common/error.hpp>
 #include <gearopt/geometry/profile.hpp>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <limits>
 #include <dlfcn.h>
 #include <cmath>
 #include <exception>
@@ -82,6 +85,23 @@ MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::Fl
                      const ContactSettings& settings)
     : geometry_(g), c1_(std::move(pinion)), c2_(std::move(gear)), settings_(settings) {
     settings.validate("contact settings");
+    const int N = settings.positions;
+    positions_.reserve(N);
+    for (int i = 0; i < N; ++i) positions_.push_back(position_at(g.A + g.p_b * i / N, Limit::right));
+    const double frac = std::fmod(g.E - g.A, g.p_b);
+    if (frac > kProfileEndTolerance && g.p_b - frac > kProfileEndTolerance) {
+        L0_E_ = g.A + frac;
+        profile_ends_.push_back({position_at(L0_E_, Limit::left), Limit::left, 0});
+        const bool sampled = std::any_of(positions_.begin(), positions_.end(), [&](const MeshPosition& p) {
+            return std::abs(p.L0 - L0_E_) <= kProfileEndTolerance;
+        });
+        if (!sampled) profile_ends_.push_back({position_at(L0_E_, Limit::right), Limit::right, 1});
+    }
+    profile_ends_.push_back({position_at(g.A + g.p_b, Limit::left), Limit::left, segment_of(g.A + g.p_b)});
+}
+
+MeshPosition MeshModel::position_at(double L0, Limit limit) const {
+    const PairGeometry& g = geometry_;
     const GearGeometry& g1 = g.pinion;
     const GearGeometry& g2 = g.gear;
     const double rb1 = g1.rb, rb2 = g2.rb;
@@ -90,6 +110,7 @@ MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::Fl
     const Eigen::Vector2d O2(0, g.a_w);
     const double b = std::min(g1.face_width, g2.face_width);
     const double xi_tip1 = g1.roll_angle(g1.ra), xi_tip2 = g2.roll_angle(g2.ra);
+    constexpr double end_tol = kProfileEndTolerance;
 
     auto place = [&](double L) -> std::optional<Placement> {
         if (L <= 1e-9 || g.T1T2 - L <= 1e-9) return std::nullopt;
@@ -103,82 +124,83 @@ MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::Fl
     auto hertz = [&](double rho1, double rho2) {
         return HertzContact{b, {g1.E, g1.nu, rho1, c1_.depth}, {g2.E, g2.nu, rho2, c2_.depth}};
     };
+    auto kind_at = [&](double L) {
+        if (std::abs(L - g.A) <= end_tol) return limit == Limit::right ? ContactKind::on_path : ContactKind::gear_tip;
+        if (std::abs(L - g.E) <= end_tol) return limit == Limit::left ? ContactKind::on_path : ContactKind::pinion_tip;
+        if (L < g.A) return ContactKind::gear_tip;
+        return L > g.E ? ContactKind::pinion_tip : ContactKind::on_path;
+    };
 
-    const int N = settings.positions;
-    positions_.resize(N);
-    for (int i = 0; i < N; ++i) {
-        MeshPosition& mp = positions_[i];
-        mp.L0 = g.A + g.p_b * i / N;
-        for (int n = -2; n <= 3; ++n) {
-            const double L = mp.L0 + n * g.p_b;
-            const auto pl = place(L);
-            if (!pl) continue;
-            Candidate c;
-            c.pair = n;
-            c.L = L;
-            if (L >= g.A - 1e-12 && L <= g.E + 1e-12) {
-                c.kind = ContactKind::on_path;
-                c.xi1 = L / rb1;
-                c.xi2 = (g.T1T2 - L) / rb2;
-                c.point = pl->X;
-                c.hertz = hertz(L, g.T1T2 - L);
-            } else if (L > g.E) {
-                // Recess: the pinion tip corner against the gear flank.
-                c.kind = ContactKind::pinion_tip;
-                const Eigen::Vector2d Xc = rot_cw(g1.involute_point(g1.ra), pl->psi1);
-                const Eigen::Vector2d Xg = rot_cw(-(Xc - O2), -pl->psi2);  // gear tooth frame: p_g = O2 − R(ψ2) p
-                const auto foot = flank_foot(g2, Xg);
-                if (!foot || !c2_.covers(foot->roll)) continue;
-                c.rigid_gap = foot->gap;
-                c.xi1 = xi_tip1;
-                c.xi2 = foot->roll;
-                const Eigen::Vector2d N2 = -rot_cw(foot->normal, pl->psi2);  // gear outward normal, global
-                c.c = cross(Xc, N2) / rb1;
-                c.d1 = rot_cw(N2, -pl->psi1);                 // force on the pinion tip (pinion tooth frame)
-                const Eigen::Vector2d n1tip = rot_cw(involute_normal(g1, g1.ra), pl->psi1);
-                c.tip_relief_factor = -n1tip.dot(N2);
-                c.point = Xc;
-                c.hertz = hertz(settings.tip_edge_radius_mm, rb2 * foot->roll);
-            } else {
-                // Approach: the gear tip corner against the pinion flank.
-                c.kind = ContactKind::gear_tip;
-                const Eigen::Vector2d Xg = O2 - rot_cw(g2.involute_point(g2.ra), pl->psi2);  // global
-                const auto foot = flank_foot(g1, rot_cw(Xg, -pl->psi1));
-                if (!foot || !c1_.covers(foot->roll)) continue;
-                c.rigid_gap = foot->gap;
-                c.xi1 = foot->roll;
-                c.xi2 = xi_tip2;
-                const Eigen::Vector2d n1 = rot_cw(foot->normal, pl->psi1);  // pinion outward normal, global
-                const Eigen::Vector2d Q1 = rot_cw(g1.involute_point(g1.radius_at_roll(foot->roll)), pl->psi1);
-                c.c = cross(Q1, -n1) / rb1;
-                c.d2 = rot_cw(-n1, -pl->psi2);  // force +n1 on the gear tip, in its tooth frame (v_t = −R(ψ2)ᵀ v)
-                const Eigen::Vector2d n2tip = -rot_cw(involute_normal(g2, g2.ra), pl->psi2);
-                c.tip_relief_factor = -n2tip.dot(n1);
-                c.point = Xg;
-                c.hertz = hertz(rb1 * foot->roll, settings.tip_edge_radius_mm);
-            }
-            if (c.rigid_gap > settings.max_rigid_gap_mm) continue;
-            if (!(c.c > 0)) throw NumericalError("LTCA: non-positive moment arm at L = " + std::to_string(L) + " mm");
-            mp.candidates.push_back(c);
+    MeshPosition mp;
+    mp.L0 = L0;
+    for (int n = -2; n <= 3; ++n) {
+        const double L = mp.L0 + n * g.p_b;
+        const auto pl = place(L);
+        if (!pl) continue;
+        Candidate c;
+        c.pair = n;
+        c.L = L;
+        c.kind = kind_at(L);
+        if (c.kind == ContactKind::on_path) {
+            c.xi1 = L / rb1;
+            c.xi2 = (g.T1T2 - L) / rb2;
+            c.point = pl->X;
+            c.hertz = hertz(L, g.T1T2 - L);
+        } else if (c.kind == ContactKind::pinion_tip) {
+            // Recess: the pinion tip corner against the gear flank.
+            const Eigen::Vector2d Xc = rot_cw(g1.involute_point(g1.ra), pl->psi1);
+            const Eigen::Vector2d Xg = rot_cw(-(Xc - O2), -pl->psi2);  // gear tooth frame: p_g = O2 − R(ψ2) p
+            const auto foot = flank_foot(g2, Xg);
+            if (!foot || !c2_.covers(foot->roll)) continue;
+            c.rigid_gap = foot->gap;
+            c.xi1 = xi_tip1;
+            c.xi2 = foot->roll;
+            const Eigen::Vector2d N2 = -rot_cw(foot->normal, pl->psi2);  // gear outward normal, global
+            c.c = cross(Xc, N2) / rb1;
+            c.d1 = rot_cw(N2, -pl->psi1);                 // force on the pinion tip (pinion tooth frame)
+            const Eigen::Vector2d n1tip = rot_cw(involute_normal(g1, g1.ra), pl->psi1);
+            c.tip_relief_factor = -n1tip.dot(N2);
+            c.point = Xc;
+            c.hertz = hertz(settings_.tip_edge_radius_mm, rb2 * foot->roll);
+        } else {
+            // Approach: the gear tip corner against the pinion flank.
+            const Eigen::Vector2d Xg = O2 - rot_cw(g2.involute_point(g2.ra), pl->psi2);  // global
+            const auto foot = flank_foot(g1, rot_cw(Xg, -pl->psi1));
+            if (!foot || !c1_.covers(foot->roll)) continue;
+            c.rigid_gap = foot->gap;
+            c.xi1 = foot->roll;
+            c.xi2 = xi_tip2;
+            const Eigen::Vector2d n1 = rot_cw(foot->normal, pl->psi1);  // pinion outward normal, global
+            const Eigen::Vector2d Q1 = rot_cw(g1.involute_point(g1.radius_at_roll(foot->roll)), pl->psi1);
+            c.c = cross(Q1, -n1) / rb1;
+            c.d2 = rot_cw(-n1, -pl->psi2);  // force +n1 on the gear tip, in its tooth frame (v_t = −R(ψ2)ᵀ v)
+            const Eigen::Vector2d n2tip = -rot_cw(involute_normal(g2, g2.ra), pl->psi2);
+            c.tip_relief_factor = -n2tip.dot(n1);
+            c.point = Xg;
+            c.hertz = hertz(rb1 * foot->roll, settings_.tip_edge_radius_mm);
         }
-        if (mp.candidates.empty()) throw NumericalError("LTCA: no contact candidate at L0 = " + std::to_string(mp.L0));
-        // Global compliance: both bodies, with tooth-to-tooth coupling (pinion tooth n, gear tooth −n).
-        const int m = static_cast<int>(mp.candidates.size());
-        mp.compliance.resize(m, m);
-        for (int p = 0; p < m; ++p) {
-            for (int q = 0; q < m; ++q) {
-                const Candidate &a = mp.candidates[p], &bq = mp.candidates[q];
-                const int k1 = a.pair - bq.pair, k2 = -k1;
-                const double lam =
-                    body_compliance(c1_, k1, a.kind == ContactKind::pinion_tip, bq.kind == ContactKind::pinion_tip,
-                                    a.xi1, bq.xi1, a.d1, bq.d1) +
-                    body_compliance(c2_, k2, a.kind == ContactKind::gear_tip, bq.kind == ContactKind::gear_tip,
-                                    a.xi2, bq.xi2, a.d2, bq.d2);
-                mp.compliance(p, q) = lam / b;
-            }
-        }
-        mp.compliance = 0.5 * (mp.compliance + mp.compliance.transpose()).eval();
+        if (c.rigid_gap > settings_.max_rigid_gap_mm) continue;
+        if (!(c.c > 0)) throw NumericalError("LTCA: non-positive moment arm at L = " + std::to_string(L) + " mm");
+        mp.candidates.push_back(c);
     }
+    if (mp.candidates.empty()) throw NumericalError("LTCA: no contact candidate at L0 = " + std::to_string(mp.L0));
+    // Global compliance: both bodies, with tooth-to-tooth coupling (pinion tooth n, gear tooth −n).
+    const int m = static_cast<int>(mp.candidates.size());
+    mp.compliance.resize(m, m);
+    for (int p = 0; p < m; ++p) {
+        for (int q = 0; q < m; ++q) {
+            const Candidate &a = mp.candidates[p], &bq = mp.candidates[q];
+            const int k1 = a.pair - bq.pair, k2 = -k1;
+            const double lam =
+                body_compliance(c1_, k1, a.kind == ContactKind::pinion_tip, bq.kind == ContactKind::pinion_tip,
+                                a.xi1, bq.xi1, a.d1, bq.d1) +
+                body_compliance(c2_, k2, a.kind == ContactKind::gear_tip, bq.kind == ContactKind::gear_tip,
+                                a.xi2, bq.xi2, a.d2, bq.d2);
+            mp.compliance(p, q) = lam / b;
+        }
+    }
+    mp.compliance = 0.5 * (mp.compliance + mp.compliance.transpose()).eval();
+    return mp;
 }
 
 double MeshModel::separation(const Candidate& c, const ReliefDesign& d) const {
@@ -194,29 +216,277 @@ double MeshModel::separation(const Candidate& c, const ReliefDesign& d) const {
     return 0;
 }
 
-SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm) const {
+namespace {
+void fill_problem(const MeshModel& model, const MeshPosition& mp, const ReliefDesign& relief, LoadSharingProblem& prob) {
+    const int m = static_cast<int>(mp.candidates.size());
+    prob.compliance = mp.compliance;
+    prob.local.resize(m);
+    prob.separation.resize(m);
+    prob.moment_arm_ratio.resize(m);
+    for (int p = 0; p < m; ++p) {
+        const Candidate& c = mp.candidates[p];
+        prob.local[p] = c.hertz;
+        prob.separation[p] = model.separation(c, relief);
+        prob.moment_arm_ratio[p] = c.c;
+    }
+}
+
+bool converged(const LoadSharingResult& r) { return r.status == LoadSharingStatus::converged && std::isfinite(r.ste); }
+
+// ---- Extrema of the STE curve between the samples ----------------------------------------------------
+//
+// Δ(L0) is smooth between breakpoints of two kinds: the profile ends (a contact passes between the
+// involute and a tip corner at L = A or E; the Hertz curvature changes there, so Δ may jump), and the
+// contact changes (a candidate starts or stops carrying load; Δ is continuous with a kink). Sampling
+// misses a kink or a jump by O(h); a smooth extremum by O(h²). So the locator (1) evaluates both
+// one-sided limits at the profile ends, (2) brackets every contact change seen between two samples of
+// one smooth segment to event_tolerance_mm (Illinois regula falsi on a signed contact measure that is
+// continuous through the change), and (3) refines a smooth maximum or minimum that could exceed the
+// extremes found so far by successive parabolic interpolation. Every value it adds is an exact
+// evaluation. A contact that starts and stops between two samples is not seen (resolution p_b / N).
+
+constexpr int kPairLo = -2, kPairs = 6;  // candidate pairs n = −2..3
+
+/// One exact evaluation of the curve, reduced to what the locator needs.
+struct CurveState {
+    double L0 = 0, ste = 0;
+    int segment = 0;           ///< smooth segment: index of the profile-end interval
+    unsigned loaded = 0;       ///< bit n − kPairLo: pair n carries load
+    std::array<double, kPairs> measure{};  ///< (Λ_ii F + δ_i(F))/(Λ_ii W) when loaded, −w/(Λ_ii W) when open, −1 when absent
+    double L_min = std::numeric_limits<double>::infinity(), L_max = -std::numeric_limits<double>::infinity();
+    bool ok = true;
+};
+
+CurveState state_of(const MeshPosition& mp, const LoadSharingResult& r, double W, int segment) {
+    CurveState st;
+    st.L0 = mp.L0;
+    st.ste = r.ste;
+    st.segment = segment;
+    st.ok = converged(r);
+    st.measure.fill(-1.0);
+    for (size_t k = 0; k < mp.candidates.size(); ++k) {
+        const Candidate& c = mp.candidates[k];
+        const int bit = c.pair - kPairLo;
+        const double F = r.loads[Eigen::Index(k)];
+        const double scale = std::max(mp.compliance(Eigen::Index(k), Eigen::Index(k)) * W, 1e-300);
+        if (F > 0) {
+            // The contact's own approach, which (unlike F, whose Hertz law has an infinite slope at 0) is
+            // about linear in L0 through the change, as the opening gap is on the other side.
+            st.loaded |= 1u << bit;
+            st.measure[bit] = (mp.compliance(Eigen::Index(k), Eigen::Index(k)) * F + hertz_approach(c.hertz, F).approach) / scale;
+            st.L_min = std::min(st.L_min, c.L);
+            st.L_max = std::max(st.L_max, c.L);
+        } else {
+            st.measure[bit] = -std::max(0.0, r.gaps[Eigen::Index(k)]) / scale;
+        }
+    }
+    return st;
+}
+
+class ExtremaLocator {
+public:
+    ExtremaLocator(const MeshModel& model, const ReliefDesign& relief, double W, const EvaluateOptions& options)
+        : model_(model), relief_(relief), W_(W), options_(options) {}
+
+    void add_sample(const MeshPosition& mp, const LoadSharingResult& r) {
+        states_.push_back(state_of(mp, r, W_, model_.segment_of(mp.L0)));
+    }
+
+    /// Runs the three steps and writes the curve points and extrema into `out`.
+    void run(SteEvaluation& out) {
+        // (1) profile ends: both one-sided limits (precomputed positions).
+        for (const ProfileEndPosition& p : model_.profile_ends()) {
+            const LoadSharingResult r = model_.solve(p.position, relief_, W_);
+            CurveState st = state_of(p.position, r, W_, p.segment);
+            if (!st.ok) ++failed_;
+            add(st, CurvePointKind::profile_end);
+        }
+        sort();
+        // (2) contact changes between neighbours of one segment.
+        const std::vector<CurveState> base = states_;
+        for (size_t j = 0; j + 1 < base.size() && failed_ == 0; ++j)
+            if (base[j].segment == base[j + 1].segment) locate_changes(base[j], base[j + 1], 0);
+        sort();
+        // (3) smooth extrema.
+        if (failed_ == 0) refine_extremum(+1);
+        if (failed_ == 0) refine_extremum(-1);
+
+        out.failed_positions += failed_;
+        out.extrema_located = true;
+        out.curve_points = std::move(points_);
+        std::sort(out.curve_points.begin(), out.curve_points.end(),
+                  [](const CurvePoint& a, const CurvePoint& b) { return a.L0 < b.L0; });
+        for (const CurveState& s : states_) {
+            if (s.ste > out.ste_max_mm) out.ste_max_mm = s.ste, out.max_L0 = s.L0;
+            if (s.ste < out.ste_min_mm) out.ste_min_mm = s.ste, out.min_L0 = s.L0;
+            out.loaded_L_min = std::min(out.loaded_L_min, s.L_min);
+            out.loaded_L_max = std::max(out.loaded_L_max, s.L_max);
+        }
+    }
+
+private:
+    static constexpr double kEndTol = MeshModel::kProfileEndTolerance;
+
+    CurveState evaluate(double L0, Limit limit, int segment) {
+        const MeshPosition mp = model_.position_at(L0, limit);
+        const LoadSharingResult r = model_.solve(mp, relief_, W_);
+        CurveState st = state_of(mp, r, W_, segment);
+        if (!st.ok) ++failed_;
+        return st;
+    }
+    void add(const CurveState& s, CurvePointKind kind) {
+        states_.push_back(s);
+        points_.push_back({s.L0, s.ste, kind});
+    }
+    void sort() {
+        std::stable_sort(states_.begin(), states_.end(), [](const CurveState& a, const CurveState& b) {
+            return a.segment != b.segment ? a.segment < b.segment : a.L0 < b.L0;
+        });
+    }
+
+    /// Brackets the contact changes between a and b (one segment) and recurses on both sides.
+    void locate_changes(const CurveState& a, const CurveState& b, int depth) {
+        if (a.loaded == b.loaded || depth > 2 * kPairs || failed_ > 0) return;
+        const unsigned diff = a.loaded ^ b.loaded;
+        int bit = 0;
+        while (!(diff & (1u << bit))) ++bit;
+        CurveState lo = a, hi = b;  // measure[bit] of lo has the sign class of a, of hi that of b
+        auto f = [&](const CurveState& s) { return s.measure[bit]; };
+        double flo = f(lo), fhi = f(hi);
+        int side = 0;  // Illinois: which end was kept last
+        for (int it = 0; it < 60 && hi.L0 - lo.L0 > options_.event_tolerance_mm; ++it) {
+            double x = (lo.L0 * fhi - hi.L0 * flo) / (fhi - flo);
+            const double w = hi.L0 - lo.L0;
+            if (!(x > lo.L0 + 1e-3 * w && x < hi.L0 - 1e-3 * w)) x = 0.5 * (lo.L0 + hi.L0);
+            const CurveState s = evaluate(x, Limit::right, a.segment);
+            if (!s.ok) return;
+            const bool like_lo = ((s.loaded >> bit) & 1u) == ((a.loaded >> bit) & 1u);
+            if (like_lo) {
+                lo = s, flo = f(s);
+                if (side == -1) fhi *= 0.5;
+                side = -1;
+            } else {
+                hi = s, fhi = f(s);
+                if (side == +1) flo *= 0.5;
+                side = +1;
+            }
+        }
+        if (lo.L0 != a.L0) add(lo, CurvePointKind::contact_change);
+        if (hi.L0 != b.L0) add(hi, CurvePointKind::contact_change);
+        locate_changes(a, lo, depth + 1);
+        locate_changes(hi, b, depth + 1);
+    }
+
+    /// Refines the smooth local maxima (sign +1) or minima (−1) whose parabola through the neighbours
+    /// promises a value beyond the current extreme.
+    void refine_extremum(int sign) {
+        auto y = [&](const CurveState& s) { return sign * s.ste; };
+        double best = -std::numeric_limits<double>::infinity();
+        for (const CurveState& s : states_) best = std::max(best, y(s));
+        struct Bracket {
+            CurveState a, m, b;
+            double predicted;
+        };
+        std::vector<Bracket> todo;
+        for (size_t j = 1; j + 1 < states_.size(); ++j) {
+            const CurveState &a = states_[j - 1], &m = states_[j], &b = states_[j + 1];
+            if (a.segment != m.segment || b.segment != m.segment || a.loaded != m.loaded || b.loaded != m.loaded) continue;
+            if (!(y(m) >= y(a) && y(m) >= y(b)) || !(m.L0 - a.L0 > kEndTol && b.L0 - m.L0 > kEndTol)) continue;
+            const auto v = vertex(a, m, b, y);
+            if (v && v->second > best) todo.push_back({a, m, b, v->second});
+        }
+        std::sort(todo.begin(), todo.end(), [](const Bracket& p, const Bracket& q) { return p.predicted > q.predicted; });
+        for (Bracket br : todo) {
+            if (br.predicted <= best) continue;
+            bool improved = false;
+            for (int it = 0; it < 8; ++it) {
+                const auto v = vertex(br.a, br.m, br.b, y);
+                if (!v || !(v->first > br.a.L0 && v->first < br.b.L0) || std::abs(v->first - br.m.L0) < 1e-7) break;
+                const CurveState s = evaluate(v->first, Limit::right, br.m.segment);
+                if (!s.ok) return;
+                if (s.loaded != br.m.loaded) {  // a contact change inside: keep the exact value, stop refining
+                    states_.push_back(s);
+                    points_.push_back({s.L0, s.ste, CurvePointKind::extremum});
+                    break;
+                }
+                const double gain = y(s) - y(br.m);
+                if (y(s) > y(br.m)) {
+                    (s.L0 < br.m.L0 ? br.b : br.a) = br.m;
+                    br.m = s;
+                    improved = true;
+                } else {
+                    (s.L0 < br.m.L0 ? br.a : br.b) = s;
+                }
+                if (std::abs(gain) < 1e-10) break;  // [mm]: 1e-7 µm
+            }
+            if (improved) {
+                states_.push_back(br.m);
+                points_.push_back({br.m.L0, br.m.ste, CurvePointKind::extremum});
+                best = std::max(best, y(br.m));
+            }
+        }
+    }
+
+    /// Vertex (L0, value) of the parabola through three points, if it is a maximum of y.
+    template <class Y>
+    static std::optional<std::pair<double, double>> vertex(const CurveState& a, const CurveState& m,
+                                                           const CurveState& b, Y y) {
+        const double x0 = a.L0, x1 = m.L0, x2 = b.L0, y0 = y(a), y1 = y(m), y2 = y(b);
+        const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
+        const double c2 = (d12 - d01) / (x2 - x0);  // second divided difference
+        if (!(c2 < 0)) return std::nullopt;
+        const double xv = 0.5 * (x0 + x1) - d01 / (2 * c2);
+        const double yv = y0 + d01 * (xv - x0) + c2 * (xv - x0) * (xv - x1);
+        return std::pair{xv, yv};
+    }
+
+    const MeshModel& model_;
+    const ReliefDesign& relief_;
+    double W_;
+    const EvaluateOptions& options_;
+    std::vector<CurveState> states_;
+    std::vector<CurvePoint> points_;
+    int failed_ = 0;
+};
+}  // namespace
+
+const char* to_string(CurvePointKind k) {
+    switch (k) {
+        case CurvePointKind::profile_end: return "profile_end";
+        case CurvePointKind::contact_change: return "contact_change";
+        case CurvePointKind::extremum: return "extremum";
+    }
+    return "?";
+}
+
+LoadSharingResult MeshModel::solve(const MeshPosition& mp, const ReliefDesign& relief, double W) const {
+    LoadSharingProblem prob;
+    prob.total_load = W;
+    fill_problem(*this, mp, relief, prob);
+    return solve_load_sharing(prob);
+}
+
+SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm, const EvaluateOptions& options) const {
     if (!(torque_Nmm >= 0) || !std::isfinite(torque_Nmm))
         throw input_error("evaluate", "torque_Nmm", torque_Nmm, "the rule: torque >= 0 and finite");
+    require(options.event_tolerance_mm > 0 && options.event_tolerance_mm < 0.01 * geometry_.p_b, "evaluate",
+            "event_tolerance_mm", options.event_tolerance_mm, "the rule: 0 < tolerance < p_b / 100");
     SteEvaluation out;
     out.total_load_N = torque_Nmm / geometry_.pinion.rb;
     const int N = static_cast<int>(positions_.size());
     out.positions.resize(N);
     out.ste_mm.resize(N);
+    std::optional<ExtremaLocator> locator;
+    if (options.locate_extrema) locator.emplace(*this, relief, out.total_load_N, options);
     LoadSharingProblem prob;
     prob.total_load = out.total_load_N;
+    out.ste_max_mm = -std::numeric_limits<double>::infinity();
+    out.ste_min_mm = std::numeric_limits<double>::infinity();
+    out.loaded_L_min = std::numeric_limits<double>::infinity();
+    out.loaded_L_max = -std::numeric_limits<double>::infinity();
     for (int i = 0; i < N; ++i) {
         const MeshPosition& mp = positions_[i];
-        const int m = static_cast<int>(mp.candidates.size());
-        prob.compliance = mp.compliance;
-        prob.local.resize(m);
-        prob.separation.resize(m);
-        prob.moment_arm_ratio.resize(m);
-        for (int p = 0; p < m; ++p) {
-            const Candidate& c = mp.candidates[p];
-            prob.local[p] = c.hertz;
-            prob.separation[p] = separation(c, relief);
-            prob.moment_arm_ratio[p] = c.c;
-        }
+        fill_problem(*this, mp, relief, prob);
         const LoadSharingResult r = solve_load_sharing(prob);
         PositionResult& pr = out.positions[i];
         pr.status = r.status;
@@ -226,8 +496,17 @@ SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm)
         pr.max_penetration_um = 1e3 * r.max_penetration;
         pr.iterations = r.iterations;
         out.ste_mm[i] = r.ste;
-        if (r.status != LoadSharingStatus::converged || !std::isfinite(r.ste)) ++out.failed_positions;
+        if (!converged(r)) ++out.failed_positions;
+        if (r.ste > out.ste_max_mm) out.ste_max_mm = r.ste, out.max_L0 = mp.L0;
+        if (r.ste < out.ste_min_mm) out.ste_min_mm = r.ste, out.min_L0 = mp.L0;
+        for (size_t k = 0; k < mp.candidates.size(); ++k)
+            if (r.loads[Eigen::Index(k)] > 0) {
+                out.loaded_L_min = std::min(out.loaded_L_min, mp.candidates[k].L);
+                out.loaded_L_max = std::max(out.loaded_L_max, mp.candidates[k].L);
+            }
+        if (locator) locator->add_sample(mp, r);
     }
+    if (locator && out.ok()) locator->run(out);
     return out;
 }
 
@@ -293,7 +572,9 @@ SteSummary summarize(const MeshModel& model, const SteEvaluation& e, int harmoni
     rq.harmonic_objective = N >= 15;
     rq.mesh_stiffness = e.total_load_N > 0 && e.ste_mm.minCoeff() > 0;
     const SteAnalysis a = analyze_ste(e.ste_mm, e.total_load_N, rq);
-    s.peak_to_peak_um = *a.peak_to_peak_um;
+    s.peak_to_peak_um = e.peak_to_peak_um();
+    s.sampled_peak_to_peak_um = *a.peak_to_peak_um;
+    s.extrema_located = e.extrema_located;
     s.mean_um = *a.mean_um;
     s.harmonics_um = *a.harmonics_um;
     if (a.harmonic_objective_um) s.harmonic_objective_um = *a.harmonic_objective_um;
@@ -315,8 +596,6 @@ SteSummary summarize(const MeshModel& model, const SteEvaluation& e, int harmoni
                 s.max_load_share = std::max(s.max_load_share, F / e.total_load_N);
                 s.min_load_share = std::min(s.min_load_share, F / e.total_load_N);
             }
-            if (cands[k].L > g.E) s.recess_extension_mm = std::max(s.recess_extension_mm, cands[k].L - g.E);
-            if (cands[k].L < g.A) s.approach_extension_mm = std::max(s.approach_extension_mm, g.A - cands[k].L);
         }
         s.max_pairs_in_contact = std::max(s.max_pairs_in_contact, loaded);
         s.min_pairs_in_contact = std::min(s.min_pairs_in_contact, loaded);
@@ -325,6 +604,9 @@ SteSummary summarize(const MeshModel& model, const SteEvaluation& e, int harmoni
         if (loaded == 0 || pr.status != LoadSharingStatus::converged) s.contact_loss = true;
     }
     if (s.max_load_share == 0) s.min_load_share = 0;
+    // Loaded contact beyond the theoretical path, over the samples and the located curve points.
+    if (std::isfinite(e.loaded_L_max)) s.recess_extension_mm = std::max(0.0, e.loaded_L_max - g.E);
+    if (std::isfinite(e.loaded_L_min)) s.approach_extension_mm = std::max(0.0, g.A - e.loaded_L_min);
     return s;
 }
 

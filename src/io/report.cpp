@@ -143,6 +143,9 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
     for (const auto& h : s.stiffness.harmonics_n_per_mm) kharm.push_back({{"amplitude_N_per_m", 1e3 * h.amplitude}, {"phase_rad", h.phase}});
     nlohmann::json ste_um = nlohmann::json::array();
     for (int i = 0; i < e.ste_mm.size(); ++i) ste_um.push_back(1e3 * e.ste_mm[i]);
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& p : e.curve_points)
+        points.push_back({{"pinion_roll_deg", p.L0 / g.pinion.rb * kDeg}, {"ste_um", 1e3 * p.ste_mm}, {"kind", to_string(p.kind)}});
     const auto& c1 = model.pinion_compliance();
     return {{"geometry", geometry_json(g)},
             {"relief", relief_json(relief, g)},
@@ -150,12 +153,19 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
             {"total_load_N", e.total_load_N},
             {"ste",
              {{"peak_to_peak_um", s.peak_to_peak_um},
+              {"peak_to_peak_of", s.extrema_located ? "curve" : "samples"},
+              {"sampled_peak_to_peak_um", s.sampled_peak_to_peak_um},
+              {"max_um", 1e3 * e.ste_max_mm},
+              {"max_pinion_roll_deg", e.max_L0 / g.pinion.rb * kDeg},
+              {"min_um", 1e3 * e.ste_min_mm},
+              {"min_pinion_roll_deg", e.min_L0 / g.pinion.rb * kDeg},
               {"mean_um", s.mean_um},
               {"harmonics_um", harm},
               {"harmonic_phases_rad", phases},
               {"harmonic_objective_um", s.harmonic_objective_um},
               {"positions", static_cast<int>(e.positions.size())},
-              {"curve_um", ste_um}}},
+              {"curve_um", ste_um},
+              {"curve_points", points}}},
             {"mesh_stiffness",
              {{"mean_N_per_m", s.stiffness.mean_n_per_m()},
               {"harmonics", kharm},
@@ -218,7 +228,8 @@ std::string ste_report(const contact::MeshModel& model, const contact::SteSummar
         o << b;
     };
     o << "gearopt ste: static transmission error over one mesh cycle\n\n";
-    put("peak-to-peak", s.peak_to_peak_um, "um");
+    put(s.extrema_located ? "peak-to-peak (of the curve)" : "peak-to-peak (of the samples)", s.peak_to_peak_um, "um");
+    if (s.extrema_located) put("peak-to-peak of the samples alone", s.sampled_peak_to_peak_um, "um");
     put("mean", s.mean_um, "um");
     for (size_t j = 0; j < s.harmonics_um.size(); ++j) {
         char label[64];

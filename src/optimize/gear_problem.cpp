@@ -65,16 +65,22 @@ std::vector<double> GearReliefProblem::parameters(const ReliefDesign& d) const {
 }
 
 double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
+    if (objective_ == GearObjective::peak_to_peak) {
+        if (!e.extrema_located)
+            throw InputError("GearReliefProblem: the peak-to-peak objective needs an evaluation with located extrema");
+        return e.peak_to_peak_um();
+    }
     contact::SteRequest rq;
     rq.mean = false;
-    rq.peak_to_peak = objective_ == GearObjective::peak_to_peak;
-    rq.harmonic_objective = objective_ == GearObjective::harmonics;
-    const contact::SteAnalysis a = contact::analyze_ste(e.ste_mm, e.total_load_N, rq);
-    return objective_ == GearObjective::peak_to_peak ? *a.peak_to_peak_um : *a.harmonic_objective_um;
+    rq.peak_to_peak = false;
+    rq.harmonic_objective = true;
+    return *contact::analyze_ste(e.ste_mm, e.total_load_N, rq).harmonic_objective_um;
 }
 
 std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) const {
-    const contact::SteEvaluation e = model_->evaluate(design(x), torque_);
+    contact::EvaluateOptions options;
+    options.locate_extrema = objective_ == GearObjective::peak_to_peak;  // the harmonics need the samples only
+    const contact::SteEvaluation e = model_->evaluate(design(x), torque_, options);
     if (!e.ok()) return std::nullopt;
     const double v = objective_of(e);
     if (!std::isfinite(v)) return std::nullopt;

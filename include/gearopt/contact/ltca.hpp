@@ -70,13 +70,63 @@ struct PositionResult {
     int iterations = 0;
 };
 
+/// Which one-sided limit a position takes where a candidate lies exactly at a profile end (L = A or E),
+/// the points where a contact passes between the involute and a tip corner. Left (L0 from below): a
+/// contact at A is still the gear's tip corner, one at E still on the path; right: on the path at A, the
+/// pinion's tip corner at E.
+enum class Limit { left, right };
+
+/// Why a point of the STE curve beyond the N samples was evaluated.
+enum class CurvePointKind {
+    profile_end,     ///< one-sided limit where a loaded contact passes onto a tip corner (the STE may jump)
+    contact_change,  ///< a contact starts or stops carrying load (a kink): the two ends of its bracket
+    extremum,        ///< a smooth maximum or minimum between samples, refined by parabolic interpolation
+};
+const char* to_string(CurvePointKind k);
+
+/// An exact evaluation of the STE curve Δ(L0) at a position located between the samples.
+struct CurvePoint {
+    double L0 = 0;        ///< [mm from T1], in [A, A + p_b]
+    double ste_mm = 0;
+    CurvePointKind kind = CurvePointKind::contact_change;
+};
+
+/// What one evaluation computes besides the N samples.
+struct EvaluateOptions {
+    /// Locate the curve's extrema between the samples (profile ends, contact changes, smooth extrema) so
+    /// that the peak-to-peak is that of the continuous curve, not of the samples. Needed only by the
+    /// peak-to-peak; the mean and harmonics come from the samples.
+    bool locate_extrema = true;
+    double event_tolerance_mm = 1e-6;  ///< width of the bracket that locates a contact change on the line of action
+};
+
 /// One STE evaluation over a mesh cycle.
 struct SteEvaluation {
     std::vector<PositionResult> positions;
     Eigen::VectorXd ste_mm;            ///< N values
     double total_load_N = 0;           ///< W = T1 / r_b1
-    int failed_positions = 0;          ///< positions whose load sharing did not converge
+    int failed_positions = 0;          ///< positions (samples or curve points) whose load sharing did not converge
     bool ok() const { return failed_positions == 0; }
+
+    std::vector<CurvePoint> curve_points;  ///< located between the samples (empty unless locate_extrema)
+    bool extrema_located = false;
+    /// Extrema of the STE over the samples and the curve points, and where they are [mm, mm from T1].
+    double ste_max_mm = 0, ste_min_mm = 0, max_L0 = 0, min_L0 = 0;
+    /// Largest and smallest loaded contact position on the line of action, over samples and curve points [mm].
+    double loaded_L_min = 0, loaded_L_max = 0;
+    /// Peak-to-peak of the STE curve [µm] (of the samples alone when the extrema were not located).
+    double peak_to_peak_um() const { return 1e3 * (ste_max_mm - ste_min_mm); }
+    /// Peak-to-peak of the N samples alone [µm].
+    double sampled_peak_to_peak_um() const { return 1e3 * (ste_mm.maxCoeff() - ste_mm.minCoeff()); }
+};
+
+/// A precomputed one-sided limit at a profile end: the pair at E passes onto the pinion tip at
+/// L0 = A + frac((E − A)/p_b) p_b, the pair at A onto the gear tip at L0 = A + p_b (≡ A). These split
+/// the cycle into smooth segments 0 and 1 (one segment if both ends fall at A).
+struct ProfileEndPosition {
+    MeshPosition position;
+    Limit limit = Limit::left;
+    int segment = 0;
 };
 
 class MeshModel {
@@ -86,7 +136,17 @@ public:
               const ContactSettings& settings);
 
     /// STE over one mesh cycle for `relief` at pinion torque `torque_Nmm` (≥ 0). Thread-safe.
-    SteEvaluation evaluate(const ReliefDesign& relief, double torque_Nmm) const;
+    SteEvaluation evaluate(const ReliefDesign& relief, double torque_Nmm, const EvaluateOptions& options = {}) const;
+
+    /// The candidates and compliance of the mesh position with pair 0 at `L0` ∈ [A, A + p_b] (the samples
+    /// are position_at(A + i p_b / N, Limit::right)).
+    MeshPosition position_at(double L0, Limit limit) const;
+    /// Smooth segment of the curve at L0 (right limit; see ProfileEndPosition).
+    int segment_of(double L0) const { return L0_E_ > 0 && L0 >= L0_E_ - kProfileEndTolerance ? 1 : 0; }
+    const std::vector<ProfileEndPosition>& profile_ends() const { return profile_ends_; }
+    static constexpr double kProfileEndTolerance = 1e-9;  ///< [mm]: a candidate this close to A or E lies at the end
+    /// Load sharing at one position under `relief` and the load `total_load_N` [N].
+    LoadSharingResult solve(const MeshPosition& position, const ReliefDesign& relief, double total_load_N) const;
 
     const std::vector<MeshPosition>& positions() const { return positions_; }
     const PairGeometry& geometry() const { return geometry_; }
@@ -102,6 +162,8 @@ private:
     fem::FlankCompliance c1_, c2_;
     ContactSettings settings_;
     std::vector<MeshPosition> positions_;
+    double L0_E_ = 0;  ///< where the pair at E passes onto the pinion tip, 0 if that falls at A
+    std::vector<ProfileEndPosition> profile_ends_;
 };
 
 /// Everything the exact evaluator depends on besides the geometry.
@@ -130,7 +192,10 @@ namespace gearopt::contact {
 
 /// What a run reports about one STE evaluation (computed from the curve and the contact loads).
 struct SteSummary {
-    double peak_to_peak_um = 0, mean_um = 0;
+    double peak_to_peak_um = 0;              ///< of the STE curve (SteEvaluation::peak_to_peak_um)
+    double sampled_peak_to_peak_um = 0;      ///< of the N samples alone
+    bool extrema_located = false;            ///< the curve's extrema between the samples were located
+    double mean_um = 0;
     std::vector<Harmonic> harmonics_um;      ///< first K harmonics of the mesh frequency
     double harmonic_objective_um = 0;        ///< mean of the first seven amplitudes
     MeshStiffness stiffness;                 ///< k = W/Δ and its Fourier series

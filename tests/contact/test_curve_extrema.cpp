@@ -1,0 +1,148 @@
+// The STE curve's extrema between the samples (MeshModel::evaluate with locate_extrema): the located
+// peak-to-peak is that of the continuous curve, so it does not depend on the number of samples, bounds
+// every sample of a dense evaluation, and its points are exact evaluations at the breakpoints.
+#include <catch2/catch.hpp>
+
+#include <gearopt/contact/ltca.hpp>
+#include <gearopt/io/config.hpp>
+
+#include "support/test_support.hpp"
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace gearopt;
+using test::model_of;
+using test::strong_relief;
+
+namespace {
+io::Case paper_case() { return io::load_case(test::source_path("configs/paper_case_a.toml")); }
+
+std::vector<std::pair<std::string, ReliefDesign>> designs(const io::Case& c) {
+    ReliefDesign parabolic = strong_relief(c.geometry, 12.0);
+    parabolic.shape = ReliefShape::parabolic;
+    return {{"unmodified", c.relief}, {"strong linear relief", strong_relief(c.geometry, 25.0)},
+            {"parabolic relief 12 um", parabolic}};
+}
+
+unsigned loaded_pairs(const contact::MeshPosition& p, const contact::LoadSharingResult& r) {
+    unsigned m = 0;
+    for (size_t k = 0; k < p.candidates.size(); ++k)
+        if (r.loads[Eigen::Index(k)] > 0) m |= 1u << (p.candidates[k].pair + 2);
+    return m;
+}
+}  // namespace
+
+TEST_CASE("located STE extrema do not depend on the number of mesh positions", "[contact][ltca][convergence]") {
+    const io::Case c = paper_case();
+    const double T = c.config.pair.torque_Nmm;
+    const auto m40 = model_of(c, 0.6, 40), m64 = model_of(c, 0.6, 64), m256 = model_of(c, 0.6, 256);
+    for (const auto& [name, d] : designs(c)) {
+        const auto a = m40->evaluate(d, T), b = m64->evaluate(d, T), f = m256->evaluate(d, T);
+        REQUIRE(a.ok());
+        REQUIRE(b.ok());
+        REQUIRE(f.ok());
+        INFO(name << ": curve p-p " << a.peak_to_peak_um() << " / " << b.peak_to_peak_um() << " / " << f.peak_to_peak_um()
+                  << " um at 40 / 64 / 256 positions; samples alone " << a.sampled_peak_to_peak_um() << " / "
+                  << b.sampled_peak_to_peak_um() << " / " << f.sampled_peak_to_peak_um());
+        CHECK(std::abs(a.peak_to_peak_um() - f.peak_to_peak_um()) < 1e-5 * f.peak_to_peak_um());
+        CHECK(std::abs(b.peak_to_peak_um() - f.peak_to_peak_um()) < 1e-5 * f.peak_to_peak_um());
+        CHECK(std::abs(b.ste_max_mm - f.ste_max_mm) < 1e-8);
+        CHECK(std::abs(b.ste_min_mm - f.ste_min_mm) < 1e-8);
+        CHECK(b.peak_to_peak_um() >= b.sampled_peak_to_peak_um());
+    }
+}
+
+TEST_CASE("located STE extrema bound every sample of a dense evaluation", "[contact][ltca][exact]") {
+    const io::Case c = paper_case();
+    const double T = c.config.pair.torque_Nmm;
+    const auto m64 = model_of(c, 0.6, 64), dense = model_of(c, 0.6, 2048);
+    for (const auto& [name, d] : designs(c)) {
+        const auto e = m64->evaluate(d, T);
+        contact::EvaluateOptions samples_only;
+        samples_only.locate_extrema = false;
+        const auto s = dense->evaluate(d, T, samples_only);
+        REQUIRE(e.ok());
+        REQUIRE(s.ok());
+        const double dmax = s.ste_mm.maxCoeff(), dmin = s.ste_mm.minCoeff();
+        INFO(name << ": located max/min " << 1e3 * e.ste_max_mm << " / " << 1e3 * e.ste_min_mm << " um; 2048 samples "
+                  << 1e3 * dmax << " / " << 1e3 * dmin << " um");
+        CHECK(e.ste_max_mm >= dmax - 1e-11);
+        CHECK(e.ste_min_mm <= dmin + 1e-11);
+        // The nearest dense sample is at most p_b / 4096 away; the curve's slope is below 20 um/mm.
+        const double h = c.geometry.p_b / 2048;
+        CHECK(e.ste_max_mm - dmax < 20e-3 * h);
+        CHECK(dmin - e.ste_min_mm < 20e-3 * h);
+    }
+}
+
+TEST_CASE("curve points are exact evaluations: contact changes bracketed, profile ends one-sided limits", "[contact][ltca][exact]") {
+    const io::Case c = paper_case();
+    const PairGeometry& g = c.geometry;
+    const double T = c.config.pair.torque_Nmm, W = T / g.pinion.rb;
+    const auto m = model_of(c, 0.6, 64);
+    SECTION("the samples are the positions at A + i p_b / N") {
+        for (int i : {0, 17, 63}) {
+            const auto p = m->position_at(g.A + g.p_b * i / 64, contact::Limit::right);
+            const auto& q = m->positions()[std::size_t(i)];
+            REQUIRE(p.candidates.size() == q.candidates.size());
+            CHECK((p.compliance - q.compliance).norm() == 0.0);
+        }
+    }
+    for (const auto& [name, d] : designs(c)) {
+        const auto e = m->evaluate(d, T);
+        REQUIRE(e.ok());
+        REQUIRE(e.extrema_located);
+        int changes = 0;
+        for (size_t k = 0; k < e.curve_points.size(); ++k) {
+            const contact::CurvePoint& p = e.curve_points[k];
+            const int seg = m->segment_of(p.L0);
+            CHECK(p.L0 >= g.A);
+            CHECK(p.L0 <= g.A + g.p_b + 1e-12);
+            if (p.kind == contact::CurvePointKind::contact_change) {
+                // Each change is a pair of points at most the tolerance apart with different loaded pairs.
+                if (k + 1 < e.curve_points.size() && e.curve_points[k + 1].kind == contact::CurvePointKind::contact_change &&
+                    e.curve_points[k + 1].L0 - p.L0 <= 1e-6 * (1 + 1e-9)) {
+                    const auto pa = m->position_at(p.L0, contact::Limit::right);
+                    const auto pb = m->position_at(e.curve_points[k + 1].L0, contact::Limit::right);
+                    const auto ra = m->solve(pa, d, W), rb = m->solve(pb, d, W);
+                    CHECK(loaded_pairs(pa, ra) != loaded_pairs(pb, rb));
+                    CHECK(std::abs(ra.ste - p.ste_mm) == 0.0);
+                    CHECK(std::abs(rb.ste - ra.ste) < 20 * 1e-6 * 1e-3);  // continuous: |slope| < 20 um/mm
+                    ++changes;
+                    ++k;
+                }
+            } else if (p.kind == contact::CurvePointKind::profile_end) {
+                // The left limit at a profile end is the limit of the curve from below (and the right one from above).
+                const bool left = std::abs(p.L0 - (g.A + g.p_b)) < 1e-9 ||
+                                  (seg == 1 && k + 1 < e.curve_points.size() &&
+                                   e.curve_points[k + 1].kind == contact::CurvePointKind::profile_end &&
+                                   std::abs(e.curve_points[k + 1].L0 - p.L0) < 1e-12);
+                const double x = left ? p.L0 - 1e-7 : p.L0 + 1e-7;
+                const auto near = m->solve(m->position_at(x, contact::Limit::right), d, W);
+                INFO(name << ": profile end at " << p.L0 << " mm, " << (left ? "left" : "right") << " limit "
+                          << 1e3 * p.ste_mm << " um, curve 1e-7 mm away " << 1e3 * near.ste << " um");
+                CHECK(std::abs(near.ste - p.ste_mm) < 20 * 1e-7 * 1e-3);
+            }
+        }
+        INFO(name);
+        if (name == "unmodified") CHECK(changes == 2);  // the second pair's loss in recess, the next pair's onset in approach
+    }
+}
+
+TEST_CASE("without located extrema the peak-to-peak is that of the samples", "[contact][ltca][exact]") {
+    const io::Case c = paper_case();
+    const auto m = model_of(c, 0.6, 64);
+    contact::EvaluateOptions o;
+    o.locate_extrema = false;
+    const auto e = m->evaluate(c.relief, c.config.pair.torque_Nmm, o);
+    const auto f = m->evaluate(c.relief, c.config.pair.torque_Nmm);
+    CHECK_FALSE(e.extrema_located);
+    CHECK(e.curve_points.empty());
+    CHECK(e.peak_to_peak_um() == e.sampled_peak_to_peak_um());
+    CHECK(f.sampled_peak_to_peak_um() == e.sampled_peak_to_peak_um());
+    CHECK(f.peak_to_peak_um() > e.peak_to_peak_um());  // the samples miss the narrow maximum of this pair
+    for (int i = 0; i < e.ste_mm.size(); ++i) CHECK(e.ste_mm[i] == f.ste_mm[i]);
+}
