@@ -3,7 +3,8 @@
 //   (a) FE compliance of both gears without the cache (median of 3; both gears in parallel, as
 //       build_mesh_model does) and the cached load (median of 5), with the time of each FE stage
 //       (mesh, assembly, CHOLMOD analyse + factorize, load vectors, solve, readings), per gear, single thread;
-//   (b) one exact evaluation at 64 positions with off-path contact (median of 300), split into the
+//   (b) one exact evaluation at 64 positions with off-path contact (median of 300), with and without the
+//       located extrema between the samples (and the cost of one located position), split into the
 //       per-design parts it consists of (separations from the relief, load sharing), and the
 //       geometry-only precompute (MeshModel) that is not repeated per design;
 //   (c) a population of 50 designs evaluated with 1 and 2 std::threads: speed-up, identical results;
@@ -192,14 +193,15 @@ std::pair<StageTimes, StageTimes> time_stages(const GearGeometry& g, const fem::
 
 // ---- helpers for (d)–(f) -------------------------------------------------------------------------
 struct SteFigures {
-    double pp = 0, mean = 0;
+    double pp = 0, mean = 0;  ///< p-p of the curve (located extrema), mean of the samples
+    double sampled_pp = 0;    ///< p-p of the samples alone
 };
 
 SteFigures ste_figures(const contact::MeshModel& m, const ReliefDesign& d, double T) {
     const auto e = m.evaluate(d, T);
     if (!e.ok()) std::printf("  warning: %d positions did not converge\n", e.failed_positions);
     const auto s = contact::summarize(m, e);
-    return {s.peak_to_peak_um, s.mean_um};
+    return {s.peak_to_peak_um, s.mean_um, s.sampled_peak_to_peak_um};
 }
 
 
@@ -323,6 +325,7 @@ int main(int argc, char** argv) {
             for (const auto& x : p.candidates) off_path += x.kind != contact::ContactKind::on_path;
         }
         const int reps = 300;
+        const int N_positions = static_cast<int>(model.positions().size());
         std::vector<double> t_eval, t_sep, t_ls;
         double iterations = 0;
         volatile double sink = 0;
@@ -333,6 +336,32 @@ int main(int argc, char** argv) {
             sink = sink + e.ste_mm[0];
             if (r == 0)
                 for (const auto& p : e.positions) iterations += p.iterations;
+        }
+        // The same evaluation at the samples only (no located extrema): what the locator adds.
+        std::vector<double> t_samples;
+        contact::EvaluateOptions samples_only;
+        samples_only.locate_extrema = false;
+        for (int r = 0; r < reps; ++r) {
+            auto t0 = Clock::now();
+            const auto e = model.evaluate(strong, T, samples_only);
+            t_samples.push_back(1e3 * since(t0));
+            sink = sink + e.ste_mm[0];
+        }
+        const auto located = model.evaluate(strong, T);
+        const auto located_none = model.evaluate(none, T);
+        // One position off the samples, as the locator builds it, and its load sharing.
+        std::vector<double> t_build, t_solve;
+        for (int r = 0; r < 50; ++r) {
+            double acc_b = 0, acc_s = 0;
+            for (int i = 0; i < N_positions; ++i) {
+                auto t0 = Clock::now();
+                const auto mp = model.position_at(g.A + g.p_b * (i + 0.37) / N_positions, contact::Limit::right);
+                acc_b += since(t0);
+                t0 = Clock::now();
+                sink = sink + model.solve(mp, strong, W).ste;
+                acc_s += since(t0);
+            }
+            t_build.push_back(1e6 * acc_b / N_positions), t_solve.push_back(1e6 * acc_s / N_positions);
         }
         // The parts of evaluate: separations from the relief, then the load sharing per position.
         std::vector<contact::LoadSharingProblem> problems(model.positions().size());
@@ -368,11 +397,17 @@ int main(int argc, char** argv) {
         std::printf("  candidates: %d (%d off the theoretical path) at %d positions; %.1f Newton steps per position\n",
                     candidates, off_path, N, iterations / N);
         std::printf("  evaluate(), median of %d   : %8.4f ms   (target <= 1 ms: %s)\n", reps, te, verdict(te <= 1));
+        std::printf("    samples only (no extrema): %8.4f ms   (located curve points: %zu relieved, %zu unmodified)\n",
+                    median(t_samples), located.curve_points.size(), located_none.curve_points.size());
+        std::printf("    one position off the samples: build %.2f us, load sharing %.2f us\n", median(t_build),
+                    median(t_solve));
         std::printf("    separations from relief  : %8.4f ms\n", median(t_sep));
         std::printf("    load sharing (all pos.)  : %8.4f ms   (%.2f us per position)\n", median(t_ls),
                     1e3 * median(t_ls) / N);
         std::printf("  per geometry, not per design: MeshModel precompute (candidate search, Λ) %.4f s\n", model_s);
         record("b", "evaluation_median", te, "ms", "<= 1");
+        record("b", "evaluation_samples_only_median", median(t_samples), "ms");
+        record("b", "position_build_median", median(t_build), "us");
         record("b", "separations_median", median(t_sep), "ms");
         record("b", "load_sharing_median", median(t_ls), "ms");
         record("b", "off_path_candidates", off_path, "");
@@ -469,16 +504,17 @@ int main(int argc, char** argv) {
             record("d", q + "_pp_change_128positions", 100 * dpp, "%", "< 0.5");
             record("d", q + "_mean_change_128positions", 100 * dmp, "%", "< 0.5");
         }
-        // How the sampled p-p settles with the number of positions (a discontinuous STE, contact entry and
-        // exit, is sampled: the p-p converges from below, not monotonically).
-        std::printf("  positions study (default FE mesh): p-p / mean [um]\n");
+        // How the p-p settles with the number of positions: that of the curve (located extrema) against
+        // that of the samples alone, which misses kinks and jumps by O(h) and converges from below.
+        std::printf("  positions study (default FE mesh): curve p-p / samples-only p-p / mean [um]\n");
         for (const auto& [name, d] : {std::pair<const char*, const ReliefDesign&>{"unmodified", none},
                                       std::pair<const char*, const ReliefDesign&>{"relieved", strong}}) {
             std::printf("    %-10s", name);
             for (int n : {32, 64, 128, 256, 512, 1024}) {
                 const SteFigures f = ste_figures(*model_at(base.mesh.refinement, n), d, T);
-                std::printf("  N=%d: %.4f / %.4f", n, f.pp, f.mean);
+                std::printf("\n      N=%4d: %.5f / %.4f / %.4f", n, f.pp, f.sampled_pp, f.mean);
                 record("d", std::string(name) + "_pp_um_positions" + std::to_string(n), f.pp, "um");
+                record("d", std::string(name) + "_sampled_pp_um_positions" + std::to_string(n), f.sampled_pp, "um");
             }
             std::printf("\n");
         }

@@ -206,16 +206,10 @@ int run_optimize(const OptimizeOptions& o) {
     conv.series.push_back(tr);
     io::write_plot(out.file("convergence"), conv);
 
-    constexpr double deg = 180.0 / std::numbers::pi;
     io::PlotSpec ste{"STE before and after", "pinion roll angle [deg]", "STE [um]", {}, false, false, false, "", 900, 500};
-    io::Series before{"unmodified (p-p " + io::num(base_sum.peak_to_peak_um, 4) + " um)", {}, {}, "lines lw 2"},
-        after{"optimized (p-p " + io::num(fin.peak_to_peak_um, 4) + " um)", {}, {}, "lines lw 2"};
-    for (size_t i = 0; i < final_e.positions.size(); ++i) {
-        const double x = model.pinion_roll(static_cast<int>(i)) * deg;
-        before.x.push_back(x), before.y.push_back(baseline.positions[i].ste_um);
-        after.x.push_back(x), after.y.push_back(final_e.positions[i].ste_um);
-    }
-    ste.series = {before, after};
+    const io::SteCurve cb = io::ste_curve(model, baseline), ca = io::ste_curve(model, final_e);
+    ste.series = {{"unmodified (p-p " + io::num(base_sum.peak_to_peak_um, 4) + " um)", cb.roll_deg, cb.ste_um, "lines lw 2"},
+                  {"optimized (p-p " + io::num(fin.peak_to_peak_um, 4) + " um)", ca.roll_deg, ca.ste_um, "lines lw 2"}};
     io::write_plot(out.file("ste_before_after"), ste);
 
     io::PlotSpec kp{"K-chart of the optimum", "roll angle [deg]", "deviation from the involute [um]", {}, false, false, false, "", 900, 500};

@@ -62,16 +62,22 @@ int run_ste(const SteOptions& o) {
     j["config"] = o.config;
     io::write_text(out.file("ste.json"), j.dump(2) + "\n");
     io::write_text(out.file("ste.csv"), io::ste_csv(model, e));
+    io::write_text(out.file("ste_curve_points.csv"), io::ste_curve_points_csv(model, e));
 
     constexpr double deg = 180.0 / std::numbers::pi;
     io::PlotSpec ste{"Static transmission error over one mesh cycle", "pinion roll angle [deg]",
                      "STE on the line of action [um]", {}, false, false, false, "", 900, 500};
-    io::Series curve{"STE (p-p " + io::num(s.peak_to_peak_um, 4) + " um)", {}, {}, "linespoints pt 7 ps 0.4 lw 2"};
+    const io::SteCurve sc = io::ste_curve(model, e);
+    io::Series curve{"STE (p-p " + io::num(s.peak_to_peak_um, 4) + " um)", sc.roll_deg, sc.ste_um, "lines lw 2"};
+    io::Series samples{std::to_string(e.positions.size()) + " mesh positions", {}, {}, "points pt 7 ps 0.5"};
     for (size_t i = 0; i < e.positions.size(); ++i) {
-        curve.x.push_back(model.pinion_roll(static_cast<int>(i)) * deg);
-        curve.y.push_back(e.positions[i].ste_um);
+        samples.x.push_back(model.pinion_roll(static_cast<int>(i)) * deg);
+        samples.y.push_back(e.positions[i].ste_um);
     }
-    ste.series.push_back(curve);
+    io::Series located{"located profile ends, contact changes, extrema", {}, {}, "points pt 6 ps 1.2 lw 2"};
+    for (const auto& p : e.curve_points) located.x.push_back(p.L0 / c.geometry.pinion.rb * deg), located.y.push_back(1e3 * p.ste_mm);
+    ste.series = {curve, samples};
+    if (!located.x.empty()) ste.series.push_back(located);
     io::write_plot(out.file("ste"), ste);
 
     io::PlotSpec load{"Load sharing", "pinion roll angle of pair 0 [deg]", "share of the load T1/r_b1", {}, false, false,
@@ -98,7 +104,7 @@ int run_ste(const SteOptions& o) {
     io::write_plot(out.file("spectrum"), spec);
 
     const auto dir = out.commit();
-    std::cout << "\nwrote " << dir.string() << "/{ste.json, ste.csv, ste.svg, load_sharing.svg, spectrum.svg}\n";
+    std::cout << "\nwrote " << dir.string() << "/{ste.json, ste.csv, ste_curve_points.csv, ste.svg, load_sharing.svg, spectrum.svg}\n";
     return 0;
 }
 }  // namespace

@@ -314,7 +314,7 @@ public:
         out.failed_positions += failed_;
         out.extrema_located = true;
         out.curve_points = std::move(points_);
-        std::sort(out.curve_points.begin(), out.curve_points.end(),
+        std::stable_sort(out.curve_points.begin(), out.curve_points.end(),
                   [](const CurvePoint& a, const CurvePoint& b) { return a.L0 < b.L0; });
         for (const CurveState& s : states_) {
             if (s.ste > out.ste_max_mm) out.ste_max_mm = s.ste, out.max_L0 = s.L0;
@@ -350,26 +350,39 @@ private:
         const unsigned diff = a.loaded ^ b.loaded;
         int bit = 0;
         while (!(diff & (1u << bit))) ++bit;
-        CurveState lo = a, hi = b;  // measure[bit] of lo has the sign class of a, of hi that of b
+        // The measure is smooth on each side of the change but kinked at it, so a secant through two
+        // points of one side finds the change quickly where regula falsi across the kink would crawl.
+        // Once it does, the next point is set just past the estimate, onto the side still far away, so
+        // that the bracket closes to the tolerance in a step or two.
+        const double tol = options_.event_tolerance_mm;
         auto f = [&](const CurveState& s) { return s.measure[bit]; };
-        double flo = f(lo), fhi = f(hi);
-        int side = 0;  // Illinois: which end was kept last
-        for (int it = 0; it < 60 && hi.L0 - lo.L0 > options_.event_tolerance_mm; ++it) {
-            double x = (lo.L0 * fhi - hi.L0 * flo) / (fhi - flo);
-            const double w = hi.L0 - lo.L0;
-            if (!(x > lo.L0 + 1e-3 * w && x < hi.L0 - 1e-3 * w)) x = 0.5 * (lo.L0 + hi.L0);
+        CurveState lo = a, hi = b;              // lo has pair `bit` in a's state, hi in b's
+        std::optional<CurveState> lo2, hi2;     // the previous point on each side
+        bool last_lo = false;                   // which side the last point fell on
+        for (int it = 0; it < 60 && hi.L0 - lo.L0 > tol; ++it) {
+            auto secant = [&](const CurveState& p, const std::optional<CurveState>& q) -> std::optional<double> {
+                if (!q || f(p) == f(*q)) return std::nullopt;
+                const double x = p.L0 - f(p) * (p.L0 - q->L0) / (f(p) - f(*q));
+                if (!(x > lo.L0 && x < hi.L0)) return std::nullopt;
+                return x;
+            };
+            std::optional<double> est = last_lo ? secant(lo, lo2) : secant(hi, hi2);
+            if (!est) est = last_lo ? secant(hi, hi2) : secant(lo, lo2);
+            double x;
+            if (it >= 12)
+                x = 0.5 * (lo.L0 + hi.L0);  // safeguard: bisection
+            else if (est)
+                x = *est + (*est - lo.L0 < hi.L0 - *est ? 0.4 : -0.4) * tol;
+            else
+                x = (lo.L0 * f(hi) - hi.L0 * f(lo)) / (f(hi) - f(lo));  // regula falsi
+            if (!(x > lo.L0 + 0.05 * tol && x < hi.L0 - 0.05 * tol) || !std::isfinite(x)) x = 0.5 * (lo.L0 + hi.L0);
             const CurveState s = evaluate(x, Limit::right, a.segment);
             if (!s.ok) return;
-            const bool like_lo = ((s.loaded >> bit) & 1u) == ((a.loaded >> bit) & 1u);
-            if (like_lo) {
-                lo = s, flo = f(s);
-                if (side == -1) fhi *= 0.5;
-                side = -1;
-            } else {
-                hi = s, fhi = f(s);
-                if (side == +1) flo *= 0.5;
-                side = +1;
-            }
+            last_lo = ((s.loaded >> bit) & 1u) == ((a.loaded >> bit) & 1u);
+            if (last_lo)
+                lo2 = lo, lo = s;
+            else
+                hi2 = hi, hi = s;
         }
         if (lo.L0 != a.L0) add(lo, CurvePointKind::contact_change);
         if (hi.L0 != b.L0) add(hi, CurvePointKind::contact_change);

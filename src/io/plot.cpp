@@ -16,7 +16,7 @@ bool write_plot(const std::filesystem::path& stem, const PlotSpec& spec) {
     gp << "set terminal svg size " << spec.width << "," << spec.height << " dynamic enhanced font 'Helvetica,13'\n";
     gp << "set output '" << svg.filename().string() << "'\n";
     gp << "set title \"" << spec.title << "\"\nset xlabel \"" << spec.xlabel << "\"\nset ylabel \"" << spec.ylabel << "\"\n";
-    gp << "set grid\nset key outside right top\n";
+    gp << "set grid\nset key below\n";
     if (spec.equal_axes) gp << "set size ratio -1\n";
     if (spec.logx) gp << "set logscale x\n";
     if (spec.logy) gp << "set logscale y\n";

@@ -1,6 +1,7 @@
 // geometry.json and the calculation sheet (see the header).
 #include <gearopt/io/report.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -217,6 +218,30 @@ std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluatio
         t.add(row);
     }
     return t.str();
+}
+
+std::string ste_curve_points_csv(const contact::MeshModel& model, const contact::SteEvaluation& e) {
+    CsvTable t;
+    t.header = {"pinion_roll_deg", "ste_um", "kind"};
+    for (const auto& p : e.curve_points)
+        t.add({num(p.L0 / model.geometry().pinion.rb * kDeg), num(1e3 * p.ste_mm), contact::to_string(p.kind)});
+    return t.str();
+}
+
+SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation& e) {
+    struct Point {
+        double L0, ste_mm;
+        int order;  // samples first at equal L0: a sample is a right limit, a located left limit precedes it
+    };
+    std::vector<Point> pts;
+    for (size_t i = 0; i < e.positions.size(); ++i) pts.push_back({model.positions()[i].L0, e.ste_mm[Eigen::Index(i)], 1});
+    for (const auto& p : e.curve_points) pts.push_back({p.L0, p.ste_mm, 0});
+    std::stable_sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) {
+        return a.L0 != b.L0 ? a.L0 < b.L0 : a.order < b.order;
+    });
+    SteCurve c;
+    for (const Point& p : pts) c.roll_deg.push_back(p.L0 / model.geometry().pinion.rb * kDeg), c.ste_um.push_back(1e3 * p.ste_mm);
+    return c;
 }
 
 std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 namespace gearopt::io {
 
@@ -39,6 +40,16 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
 
 /// The per-position table of ste.csv.
 std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e);
+
+/// The located curve points of ste_curve_points.csv (pinion roll angle, STE, kind).
+std::string ste_curve_points_csv(const contact::MeshModel& model, const contact::SteEvaluation& e);
+
+/// The STE curve as plotted: the samples and the located curve points in order of the pinion roll angle
+/// [deg, µm]; a jump at a profile end shows as a vertical step.
+struct SteCurve {
+    std::vector<double> roll_deg, ste_um;
+};
+SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation& e);
 
 /// The printed STE report.
 std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t);
