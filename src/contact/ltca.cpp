@@ -235,11 +235,13 @@ bool converged(const LoadSharingResult& r) { return r.status == LoadSharingStatu
 
 // ---- Extrema of the STE curve between the samples ----------------------------------------------------
 //
-// Δ(L0) is smooth between breakpoints of two kinds: the profile ends (a contact passes between the
-// involute and a tip corner at L = A or E; the Hertz curvature changes there, so Δ may jump), and the
-// contact changes (a candidate starts or stops carrying load; Δ is continuous with a kink). Sampling
-// misses a kink or a jump by O(h); a smooth extremum by O(h²). So the locator (1) evaluates both
-// one-sided limits at the profile ends, (2) brackets every contact change seen between two samples of
+// Δ(L0) is smooth between breakpoints of three kinds: the profile ends (a contact passes between the
+// involute and a tip corner at L = A or E; the Hertz curvature changes there, so Δ may jump), the
+// relief kinks (a contact on the path crosses the start of a linear relief, where the separation's
+// slope jumps), and the contact changes (a candidate starts or stops carrying load; Δ is continuous
+// with a kink). Sampling misses a kink or a jump by O(h); a smooth extremum by O(h²). So the locator
+// (1) evaluates both one-sided limits at the profile ends and the curve at the relief kinks, which the
+// design fixes, (2) brackets every contact change seen between two samples of
 // one smooth segment to event_tolerance_mm (Illinois regula falsi on a signed contact measure that is
 // continuous through the change), and (3) refines a smooth maximum or minimum that could exceed the
 // extremes found so far by successive parabolic interpolation. Every value it adds is an exact
@@ -250,7 +252,9 @@ constexpr int kPairLo = -2, kPairs = 6;  // candidate pairs n = −2..3
 /// One exact evaluation of the curve, reduced to what the locator needs.
 struct CurveState {
     double L0 = 0, ste = 0;
-    int segment = 0;           ///< smooth segment: index of the profile-end interval
+    int segment = 0;           ///< index of the profile-end interval
+    int piece = 0;             ///< smooth piece of the segment: index of the relief-kink interval
+    bool kink = false;         ///< at a relief kink (on the closure of the pieces either side)
     unsigned loaded = 0;       ///< bit n − kPairLo: pair n carries load
     std::array<double, kPairs> measure{};  ///< (Λ_ii F + δ_i(F))/(Λ_ii W) when loaded, −w/(Λ_ii W) when open, −1 when absent
     double L_min = std::numeric_limits<double>::infinity(), L_max = -std::numeric_limits<double>::infinity();
@@ -286,10 +290,25 @@ CurveState state_of(const MeshPosition& mp, const LoadSharingResult& r, double W
 class ExtremaLocator {
 public:
     ExtremaLocator(const MeshModel& model, const ReliefDesign& relief, double W, const EvaluateOptions& options)
-        : model_(model), relief_(relief), W_(W), options_(options) {}
+        : model_(model), relief_(relief), W_(W), options_(options) {
+        // Relief kinks: where a contact on the path meets the start of a linear relief (a parabolic one
+        // starts with zero slope). Mapped into the cycle [A, A + p_b).
+        const PairGeometry& g = model.geometry();
+        if (relief.shape != ReliefShape::linear) return;
+        auto add_kink = [&](double L, double mag) {
+            if (mag == 0 || L < g.A || L > g.E) return;
+            const double L0 = g.A + std::fmod(L - g.A, g.p_b);
+            if (L0 - g.A > kEndTol && g.A + g.p_b - L0 > kEndTol) kinks_.push_back(L0);
+        };
+        add_kink(relief.pinion.tip_start_roll * g.pinion.rb, relief.pinion.tip_mag_um);
+        add_kink(relief.pinion.root_start_roll * g.pinion.rb, relief.pinion.root_mag_um);
+        add_kink(g.T1T2 - relief.gear.tip_start_roll * g.gear.rb, relief.gear.tip_mag_um);
+        add_kink(g.T1T2 - relief.gear.root_start_roll * g.gear.rb, relief.gear.root_mag_um);
+        std::sort(kinks_.begin(), kinks_.end());
+    }
 
     void add_sample(const MeshPosition& mp, const LoadSharingResult& r) {
-        states_.push_back(state_of(mp, r, W_, model_.segment_of(mp.L0)));
+        states_.push_back(place(state_of(mp, r, W_, model_.segment_of(mp.L0))));
     }
 
     /// Runs the three steps and writes the curve points and extrema into `out`.
@@ -297,9 +316,14 @@ public:
         // (1) profile ends: both one-sided limits (precomputed positions).
         for (const ProfileEndPosition& p : model_.profile_ends()) {
             const LoadSharingResult r = model_.solve(p.position, relief_, W_);
-            CurveState st = state_of(p.position, r, W_, p.segment);
+            CurveState st = place(state_of(p.position, r, W_, p.segment));
             if (!st.ok) ++failed_;
             add(st, CurvePointKind::profile_end);
+        }
+        for (double L0 : kinks_) {
+            const bool sampled = std::any_of(states_.begin(), states_.end(),
+                                             [&](const CurveState& s) { return std::abs(s.L0 - L0) <= kEndTol; });
+            if (!sampled) add(evaluate(L0, Limit::right, model_.segment_of(L0)), CurvePointKind::relief_kink);
         }
         sort();
         // (2) contact changes between neighbours of one segment.
@@ -330,8 +354,17 @@ private:
     CurveState evaluate(double L0, Limit limit, int segment) {
         const MeshPosition mp = model_.position_at(L0, limit);
         const LoadSharingResult r = model_.solve(mp, relief_, W_);
-        CurveState st = state_of(mp, r, W_, segment);
+        CurveState st = place(state_of(mp, r, W_, segment));
         if (!st.ok) ++failed_;
+        return st;
+    }
+    /// Sets the piece of a state (and whether it sits at a relief kink).
+    CurveState place(CurveState st) const {
+        st.piece = 0;
+        for (double k : kinks_) {
+            if (std::abs(st.L0 - k) <= kEndTol) st.kink = true;
+            else if (k < st.L0) ++st.piece;
+        }
         return st;
     }
     void add(const CurveState& s, CurvePointKind kind) {
@@ -404,6 +437,8 @@ private:
         for (size_t j = 1; j + 1 < states_.size(); ++j) {
             const CurveState &a = states_[j - 1], &m = states_[j], &b = states_[j + 1];
             if (a.segment != m.segment || b.segment != m.segment || a.loaded != m.loaded || b.loaded != m.loaded) continue;
+            // m inside a smooth piece; a and b in it or at its ends (a kink is on the closure of both sides)
+            if (m.kink || (!a.kink && a.piece != m.piece) || (!b.kink && b.piece != m.piece)) continue;
             if (!(y(m) >= y(a) && y(m) >= y(b)) || !(m.L0 - a.L0 > kEndTol && b.L0 - m.L0 > kEndTol)) continue;
             const auto v = vertex(a, m, b, y);
             if (v && v->second > best) todo.push_back({a, m, b, v->second});
@@ -417,7 +452,7 @@ private:
                 if (!v || !(v->first > br.a.L0 && v->first < br.b.L0) || std::abs(v->first - br.m.L0) < 1e-7) break;
                 const CurveState s = evaluate(v->first, Limit::right, br.m.segment);
                 if (!s.ok) return;
-                if (s.loaded != br.m.loaded) {  // a contact change inside: keep the exact value, stop refining
+                if (s.loaded != br.m.loaded || s.piece != br.m.piece) {  // a change inside: keep the value, stop
                     states_.push_back(s);
                     points_.push_back({s.L0, s.ste, CurvePointKind::extremum});
                     break;
@@ -457,6 +492,7 @@ private:
     const ReliefDesign& relief_;
     double W_;
     const EvaluateOptions& options_;
+    std::vector<double> kinks_;  ///< relief kinks [L0, mm], sorted
     std::vector<CurveState> states_;
     std::vector<CurvePoint> points_;
     int failed_ = 0;
@@ -466,6 +502,7 @@ private:
 const char* to_string(CurvePointKind k) {
     switch (k) {
         case CurvePointKind::profile_end: return "profile_end";
+        case CurvePointKind::relief_kink: return "relief_kink";
         case CurvePointKind::contact_change: return "contact_change";
         case CurvePointKind::extremum: return "extremum";
     }

@@ -9,6 +9,7 @@
 #include "support/test_support.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,8 +24,14 @@ io::Case paper_case() { return io::load_case(test::source_path("configs/paper_ca
 std::vector<std::pair<std::string, ReliefDesign>> designs(const io::Case& c) {
     ReliefDesign parabolic = strong_relief(c.geometry, 12.0);
     parabolic.shape = ReliefShape::parabolic;
+    // A design whose STE minimum is a V at a relief start (a lattice optimum of case D from one GA run).
+    constexpr double deg = std::numbers::pi / 180;
+    ReliefDesign v;
+    v.shape = ReliefShape::linear;
+    v.pinion = {31.0517 * deg, 4.064, 22.9533 * deg, 17.390};
+    v.gear = {29.6913 * deg, 5.974, 24.4235 * deg, 17.596};
     return {{"unmodified", c.relief}, {"strong linear relief", strong_relief(c.geometry, 25.0)},
-            {"parabolic relief 12 um", parabolic}};
+            {"parabolic relief 12 um", parabolic}, {"minimum at a relief start", v}};
 }
 
 unsigned loaded_pairs(const contact::MeshPosition& p, const contact::LoadSharingResult& r) {
@@ -127,8 +134,24 @@ TEST_CASE("curve points are exact evaluations: contact changes bracketed, profil
                 CHECK(std::abs(near.ste - p.ste_mm) < 20 * 1e-7 * 1e-3);
             }
         }
+        // Relief kinks: each where some pair's contact on the path meets a linear relief start.
+        const std::vector<double> starts{d.pinion.tip_start_roll * g.pinion.rb, d.pinion.root_start_roll * g.pinion.rb,
+                                         g.T1T2 - d.gear.tip_start_roll * g.gear.rb, g.T1T2 - d.gear.root_start_roll * g.gear.rb};
+        int kinks = 0;
+        for (const auto& p : e.curve_points) {
+            if (p.kind != contact::CurvePointKind::relief_kink) continue;
+            ++kinks;
+            double nearest = 1e9;
+            for (double L : starts)
+                for (int n = -2; n <= 3; ++n) nearest = std::min(nearest, std::abs(p.L0 + n * g.p_b - L));
+            CHECK(nearest < 1e-9);
+        }
         INFO(name);
         if (name == "unmodified") CHECK(changes == 2);  // the second pair's loss in recess, the next pair's onset in approach
+        // A parabolic relief starts with zero slope: no kink. The strong relief starts at B and D, which
+        // fall on the profile ends (evaluated there); the last design has its four starts inside the cycle.
+        if (d.shape == ReliefShape::parabolic || name == "unmodified") CHECK(kinks == 0);
+        if (name == "minimum at a relief start") CHECK(kinks == 4);
     }
 }
 
