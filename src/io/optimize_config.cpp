@@ -66,7 +66,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         s.surrogate.pool_size = static_cast<std::size_t>(r.integer_or("pool_size", 200, [](long long v) { return v >= 1 && v <= 100000; }, "1 <= pool_size <= 100000"));
         s.surrogate.exact_per_generation = static_cast<std::size_t>(
             r.integer_or("exact_per_generation", 9, [](long long v) { return v >= 1; }, "exact_per_generation >= 1"));
-        s.surrogate.infill = r.string_or("infill", "mean", {"mean", "lower_confidence_bound"}) == "mean" ? opt::Infill::mean
+        s.surrogate.infill = r.string_or("infill", "lower_confidence_bound", {"mean", "lower_confidence_bound"}) == "mean" ? opt::Infill::mean
                                                                                                         : opt::Infill::lower_confidence_bound;
         s.surrogate.kappa = r.number_or("kappa", 1.0, [](double v) { return v >= 0 && v <= 10; }, "0 <= kappa <= 10");
         s.surrogate.refit_period = static_cast<std::size_t>(r.integer_or("refit_period", 5, [](long long v) { return v >= 1; }, "refit_period >= 1"));

@@ -75,7 +75,7 @@ TEST_CASE("invalid optimizer options are refused with field, value and rule", "[
         {"\nc_mult = 1.5", "\nc_mult = 1.0", "optimizer.c_mult = 1"},
         {"mutation_probability = 0.04", "mutation_probability = -0.1", "optimizer.mutation_probability = -0.1"},
         {"exact_per_generation = 9", "exact_per_generation = 50", "surrogate.exact_per_generation = 50"},
-        {"infill = \"mean\"", "infill = \"ei\"", "surrogate.infill = \"ei\""},
+        {"infill = \"lower_confidence_bound\"", "infill = \"ei\"", "surrogate.infill = \"ei\""},
         {"algorithm = \"bobyqa\"", "algorithm = \"cobyla\"", "polish.algorithm = \"cobyla\""},
         {"seed = 1", "seed = 1\nsede = 2", "optimizer.sede"}};
     int k = 0;

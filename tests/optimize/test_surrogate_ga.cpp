@@ -11,9 +11,12 @@
 using namespace gearopt::opt;
 
 namespace {
-// 100-point initial design, 100 generations x 10 exact evaluations: 1100 exact evaluations.
+// 100-point initial design, 100 generations x 10 exact evaluations: 1100 exact evaluations. The targets
+// below were measured with the predicted-mean infill, which these smooth analytic functions favour
+// (pure exploitation); the library default, the lower confidence bound, is chosen for the gear problem.
 SurrogateGaOptions sga_options(BinaryCode code, std::uint64_t seed) {
     SurrogateGaOptions o;
+    o.infill = Infill::mean;
     o.ga.seed = seed;
     o.ga.bits_per_variable = {16};
     o.ga.threads = 1;

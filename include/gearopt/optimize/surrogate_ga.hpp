@@ -28,7 +28,7 @@ struct SurrogateGaOptions {
     GaOptions ga;                          ///< population, operators, coding, seed, threads (cache always on)
     std::size_t pool_size = 200;           ///< candidates bred per generation, >= exact_per_generation
     std::size_t exact_per_generation = 10; ///< 1 .. n_pop - 1
-    Infill infill = Infill::mean;
+    Infill infill = Infill::lower_confidence_bound;
     double kappa = 1.0;                    ///< LCB weight, >= 0
     std::size_t refit_period = 5;          ///< length scales re-optimised every refit_period generations
                                            ///< (the model is refitted with fixed ones in between)
