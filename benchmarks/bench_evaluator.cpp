@@ -397,8 +397,10 @@ int main(int argc, char** argv) {
         std::printf("  candidates: %d (%d off the theoretical path) at %d positions; %.1f Newton steps per position\n",
                     candidates, off_path, N, iterations / N);
         std::printf("  evaluate(), median of %d   : %8.4f ms   (target <= 1 ms: %s)\n", reps, te, verdict(te <= 1));
-        std::printf("    samples only (no extrema): %8.4f ms   (located curve points: %zu relieved, %zu unmodified)\n",
-                    median(t_samples), located.curve_points.size(), located_none.curve_points.size());
+        std::printf("    samples only (no extrema): %8.4f ms   (located curve points: %zu relieved, %zu unmodified;\n"
+                    "                                            positions solved for them: %d and %d)\n",
+                    median(t_samples), located.curve_points.size(), located_none.curve_points.size(),
+                    located.located_positions, located_none.located_positions);
         std::printf("    one position off the samples: build %.2f us, load sharing %.2f us\n", median(t_build),
                     median(t_solve));
         std::printf("    separations from relief  : %8.4f ms\n", median(t_sep));
@@ -407,6 +409,8 @@ int main(int argc, char** argv) {
         std::printf("  per geometry, not per design: MeshModel precompute (candidate search, Λ) %.4f s\n", model_s);
         record("b", "evaluation_median", te, "ms", "<= 1");
         record("b", "evaluation_samples_only_median", median(t_samples), "ms");
+        record("b", "located_positions_relieved", located.located_positions, "");
+        record("b", "located_positions_unmodified", located_none.located_positions, "");
         record("b", "position_build_median", median(t_build), "us");
         record("b", "separations_median", median(t_sep), "ms");
         record("b", "load_sharing_median", median(t_ls), "ms");

@@ -316,6 +316,7 @@ public:
         // (1) profile ends: both one-sided limits (precomputed positions).
         for (const ProfileEndPosition& p : model_.profile_ends()) {
             const LoadSharingResult r = model_.solve(p.position, relief_, W_);
+            ++solved_;
             CurveState st = place(state_of(p.position, r, W_, p.segment));
             if (!st.ok) ++failed_;
             add(st, CurvePointKind::profile_end);
@@ -337,6 +338,7 @@ public:
 
         out.failed_positions += failed_;
         out.extrema_located = true;
+        out.located_positions = solved_;
         out.curve_points = std::move(points_);
         std::stable_sort(out.curve_points.begin(), out.curve_points.end(),
                   [](const CurvePoint& a, const CurvePoint& b) { return a.L0 < b.L0; });
@@ -354,6 +356,7 @@ private:
     CurveState evaluate(double L0, Limit limit, int segment) {
         const MeshPosition mp = model_.position_at(L0, limit);
         const LoadSharingResult r = model_.solve(mp, relief_, W_);
+        ++solved_;
         CurveState st = place(state_of(mp, r, W_, segment));
         if (!st.ok) ++failed_;
         return st;
@@ -495,7 +498,7 @@ private:
     std::vector<double> kinks_;  ///< relief kinks [L0, mm], sorted
     std::vector<CurveState> states_;
     std::vector<CurvePoint> points_;
-    int failed_ = 0;
+    int failed_ = 0, solved_ = 0;
 };
 }  // namespace
 

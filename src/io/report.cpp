@@ -166,7 +166,8 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
               {"harmonic_objective_um", s.harmonic_objective_um},
               {"positions", static_cast<int>(e.positions.size())},
               {"curve_um", ste_um},
-              {"curve_points", points}}},
+              {"curve_points", points},
+              {"located_positions", e.located_positions}}},
             {"mesh_stiffness",
              {{"mean_N_per_m", s.stiffness.mean_n_per_m()},
               {"harmonics", kharm},
@@ -231,7 +232,7 @@ std::string ste_curve_points_csv(const contact::MeshModel& model, const contact:
 SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation& e) {
     struct Point {
         double L0, ste_mm;
-        int order;  // samples first at equal L0: a sample is a right limit, a located left limit precedes it
+        int order;  // at equal L0 a located point (possibly a left limit) precedes the sample (a right limit)
     };
     std::vector<Point> pts;
     for (size_t i = 0; i < e.positions.size(); ++i) pts.push_back({model.positions()[i].L0, e.ste_mm[Eigen::Index(i)], 1});

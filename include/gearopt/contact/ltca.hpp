@@ -111,6 +111,7 @@ struct SteEvaluation {
 
     std::vector<CurvePoint> curve_points;  ///< located between the samples (empty unless locate_extrema)
     bool extrema_located = false;
+    int located_positions = 0;             ///< mesh positions solved beyond the samples to locate them
     /// Extrema of the STE over the samples and the curve points, and where they are [mm, mm from T1].
     double ste_max_mm = 0, ste_min_mm = 0, max_L0 = 0, min_L0 = 0;
     /// Largest and smallest loaded contact position on the line of action, over samples and curve points [mm].
