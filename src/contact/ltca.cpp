@@ -237,10 +237,10 @@ bool converged(const LoadSharingResult& r) { return r.status == LoadSharingStatu
 //
 // Δ(L0) is smooth between breakpoints of three kinds: the profile ends (a contact passes between the
 // involute and a tip corner at L = A or E; the Hertz curvature changes there, so Δ may jump), the
-// relief kinks (a contact on the path crosses the start of a linear relief, where the separation's
-// slope jumps), and the contact changes (a candidate starts or stops carrying load; Δ is continuous
+// relief starts (a contact on the path crosses the start of a relief, where the separation's slope
+// jumps for a linear relief and its curvature for a parabolic one, often by a lot), and the contact changes (a candidate starts or stops carrying load; Δ is continuous
 // with a kink). Sampling misses a kink or a jump by O(h); a smooth extremum by O(h²). So the locator
-// (1) evaluates both one-sided limits at the profile ends and the curve at the relief kinks, which the
+// (1) evaluates both one-sided limits at the profile ends and the curve at the relief starts, which the
 // design fixes, (2) brackets every contact change seen between two samples of
 // one smooth segment to event_tolerance_mm (Illinois regula falsi on a signed contact measure that is
 // continuous through the change), and (3) refines a smooth maximum or minimum that could exceed the
@@ -253,8 +253,8 @@ constexpr int kPairLo = -2, kPairs = 6;  // candidate pairs n = −2..3
 struct CurveState {
     double L0 = 0, ste = 0;
     int segment = 0;           ///< index of the profile-end interval
-    int piece = 0;             ///< smooth piece of the segment: index of the relief-kink interval
-    bool kink = false;         ///< at a relief kink (on the closure of the pieces either side)
+    int piece = 0;             ///< smooth piece of the segment: index of the relief-start interval
+    bool kink = false;         ///< at a relief start (on the closure of the pieces either side)
     unsigned loaded = 0;       ///< bit n − kPairLo: pair n carries load
     std::array<double, kPairs> measure{};  ///< (Λ_ii F + δ_i(F))/(Λ_ii W) when loaded, −w/(Λ_ii W) when open, −1 when absent
     double L_min = std::numeric_limits<double>::infinity(), L_max = -std::numeric_limits<double>::infinity();
@@ -291,10 +291,10 @@ class ExtremaLocator {
 public:
     ExtremaLocator(const MeshModel& model, const ReliefDesign& relief, double W, const EvaluateOptions& options)
         : model_(model), relief_(relief), W_(W), options_(options) {
-        // Relief kinks: where a contact on the path meets the start of a linear relief (a parabolic one
-        // starts with zero slope). Mapped into the cycle [A, A + p_b).
+        // Relief starts: where a contact on the path meets the start of a relief; a linear relief kinks
+        // the curve there, a parabolic one (zero slope at its start) jumps its curvature, so no parabola
+        // may be fitted across either. Mapped into the cycle [A, A + p_b).
         const PairGeometry& g = model.geometry();
-        if (relief.shape != ReliefShape::linear) return;
         auto add_kink = [&](double L, double mag) {
             if (mag == 0 || L < g.A || L > g.E) return;
             const double L0 = g.A + std::fmod(L - g.A, g.p_b);
@@ -324,7 +324,7 @@ public:
         for (double L0 : kinks_) {
             const bool sampled = std::any_of(states_.begin(), states_.end(),
                                              [&](const CurveState& s) { return std::abs(s.L0 - L0) <= kEndTol; });
-            if (!sampled) add(evaluate(L0, Limit::right, model_.segment_of(L0)), CurvePointKind::relief_kink);
+            if (!sampled) add(evaluate(L0, Limit::right, model_.segment_of(L0)), CurvePointKind::relief_start);
         }
         sort();
         // (2) contact changes between neighbours of one segment.
@@ -332,7 +332,9 @@ public:
         for (size_t j = 0; j + 1 < base.size() && failed_ == 0; ++j)
             if (base[j].segment == base[j + 1].segment) locate_changes(base[j], base[j + 1], 0);
         sort();
-        // (3) smooth extrema.
+        // (3) smooth extrema: probes next to the breakpoints near the extremes, then the local extremes.
+        if (failed_ == 0) probe_breakpoints();
+        sort();
         if (failed_ == 0) refine_extremum(+1);
         if (failed_ == 0) refine_extremum(-1);
 
@@ -361,7 +363,7 @@ private:
         if (!st.ok) ++failed_;
         return st;
     }
-    /// Sets the piece of a state (and whether it sits at a relief kink).
+    /// Sets the piece of a state (and whether it sits at a relief start).
     CurveState place(CurveState st) const {
         st.piece = 0;
         for (double k : kinks_) {
@@ -426,54 +428,106 @@ private:
         locate_changes(hi, b, depth + 1);
     }
 
-    /// Refines the smooth local maxima (sign +1) or minima (−1) whose parabola through the neighbours
-    /// promises a value beyond the current extreme.
+    /// Next to a contact change the curve is C¹ but not C² (the Hertz law's F ln F makes the vanishing
+    /// pair infinitely soft), so a maximum or minimum can sit a hair inside the loaded side, where no
+    /// parabola through the neighbouring samples points; near a relief start or a profile end the same
+    /// can happen in a short piece. So each breakpoint whose value is within 5 % of the peak-to-peak of
+    /// an extreme gets a probe 1 % of the way to its neighbour in each adjoining piece; a probe above (below)
+    /// both ends exposes an extreme in between for the parabolic refinement.
+    void probe_breakpoints() {
+        double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
+        for (const CurveState& s : states_) hi = std::max(hi, s.ste), lo = std::min(lo, s.ste);
+        const double margin = 0.05 * (hi - lo);
+        const std::vector<CurveState> base = states_;
+        auto same_piece = [](const CurveState& p, const CurveState& q) {
+            return p.segment == q.segment && p.loaded == q.loaded && (p.kink || q.kink || p.piece == q.piece);
+        };
+        for (size_t j = 0; j < base.size() && failed_ == 0; ++j) {
+            const CurveState& p = base[j];
+            if (!(p.ste >= hi - margin || p.ste <= lo + margin)) continue;
+            const bool breakpoint = p.kink || (j > 0 && !same_piece(base[j - 1], p)) ||
+                                    (j + 1 < base.size() && !same_piece(p, base[j + 1]));
+            if (!breakpoint) continue;
+            for (int side : {-1, +1}) {
+                const long k = long(j) + side;
+                if (k < 0 || k >= long(base.size()) || !same_piece(p, base[size_t(k)])) continue;
+                const CurveState& q = base[size_t(k)];
+                if (std::abs(q.L0 - p.L0) < 100 * options_.event_tolerance_mm) continue;
+                const CurveState r = evaluate(p.L0 + 0.01 * (q.L0 - p.L0), Limit::right, p.segment);
+                if (!r.ok) return;
+                if (r.loaded != p.loaded) continue;
+                if (r.ste > std::max(p.ste, q.ste) || r.ste < std::min(p.ste, q.ste))
+                    add(r, CurvePointKind::extremum);
+            }
+        }
+    }
+
+    /// Refines the smooth local maxima (sign +1) or minima (−1) between samples that could beat the
+    /// current extreme.
     void refine_extremum(int sign) {
         auto y = [&](const CurveState& s) { return sign * s.ste; };
-        double best = -std::numeric_limits<double>::infinity();
-        for (const CurveState& s : states_) best = std::max(best, y(s));
         struct Bracket {
             CurveState a, m, b;
-            double predicted;
+            double predicted;  ///< the parabola's vertex value
         };
+        // Candidates: three consecutive points of one smooth piece (the ends may be its breakpoints) whose
+        // parabola has its vertex between the outer two: a local extreme between samples, also one next to
+        // a breakpoint that is itself the largest of the three. Neither the vertex value nor the neighbours
+        // bound the curve between lopsided points, so the three most promising are refined, whatever the
+        // extreme found so far.
         std::vector<Bracket> todo;
         for (size_t j = 1; j + 1 < states_.size(); ++j) {
             const CurveState &a = states_[j - 1], &m = states_[j], &b = states_[j + 1];
             if (a.segment != m.segment || b.segment != m.segment || a.loaded != m.loaded || b.loaded != m.loaded) continue;
-            // m inside a smooth piece; a and b in it or at its ends (a kink is on the closure of both sides)
+            // m inside a smooth piece; a and b in it or at its ends (a start is on the closure of both sides)
             if (m.kink || (!a.kink && a.piece != m.piece) || (!b.kink && b.piece != m.piece)) continue;
-            if (!(y(m) >= y(a) && y(m) >= y(b)) || !(m.L0 - a.L0 > kEndTol && b.L0 - m.L0 > kEndTol)) continue;
+            if (!(m.L0 - a.L0 > kEndTol && b.L0 - m.L0 > kEndTol)) continue;
             const auto v = vertex(a, m, b, y);
-            if (v && v->second > best) todo.push_back({a, m, b, v->second});
+            if (v && v->first > a.L0 && v->first < b.L0 && v->second > std::max({y(a), y(m), y(b)}))
+                todo.push_back({a, m, b, v->second});
         }
         std::sort(todo.begin(), todo.end(), [](const Bracket& p, const Bracket& q) { return p.predicted > q.predicted; });
-        for (Bracket br : todo) {
-            if (br.predicted <= best) continue;
-            bool improved = false;
+        std::vector<std::pair<double, double>> done;  // refined intervals: overlapping candidates are one extreme
+        for (const Bracket& br : todo) {
+            if (done.size() == 3) break;
+            if (std::any_of(done.begin(), done.end(), [&](const auto& d) { return br.a.L0 < d.second && br.b.L0 > d.first; }))
+                continue;
+            done.emplace_back(br.a.L0, br.b.L0);
+            // Successive parabolic interpolation on the points of the bracket (in L0 order): fit through
+            // the best point and its neighbours (or the three at the nearer end when the best is an end).
+            std::vector<CurveState> pts{br.a, br.m, br.b};
+            auto argmax = [&] {
+                return size_t(std::max_element(pts.begin(), pts.end(), [&](const CurveState& p, const CurveState& q) {
+                                  return y(p) < y(q);
+                              }) - pts.begin());
+            };
+            bool found = false;
             for (int it = 0; it < 8; ++it) {
-                const auto v = vertex(br.a, br.m, br.b, y);
-                if (!v || !(v->first > br.a.L0 && v->first < br.b.L0) || std::abs(v->first - br.m.L0) < 1e-7) break;
+                const size_t k = std::clamp<size_t>(argmax(), 1, pts.size() - 2);
+                const auto v = vertex(pts[k - 1], pts[k], pts[k + 1], y);
+                if (!v || !(v->first > pts.front().L0 && v->first < pts.back().L0)) break;
+                const bool close = std::any_of(pts.begin(), pts.end(),
+                                               [&](const CurveState& p) { return std::abs(p.L0 - v->first) < 1e-7; });
+                if (close) break;
+                const double before = y(pts[argmax()]);
                 const CurveState s = evaluate(v->first, Limit::right, br.m.segment);
                 if (!s.ok) return;
                 if (s.loaded != br.m.loaded || s.piece != br.m.piece) {  // a change inside: keep the value, stop
                     states_.push_back(s);
                     points_.push_back({s.L0, s.ste, CurvePointKind::extremum});
+                    found = false;
                     break;
                 }
-                const double gain = y(s) - y(br.m);
-                if (y(s) > y(br.m)) {
-                    (s.L0 < br.m.L0 ? br.b : br.a) = br.m;
-                    br.m = s;
-                    improved = true;
-                } else {
-                    (s.L0 < br.m.L0 ? br.a : br.b) = s;
-                }
-                if (std::abs(gain) < 1e-10) break;  // [mm]: 1e-7 µm
+                pts.insert(std::upper_bound(pts.begin(), pts.end(), s.L0,
+                                            [](double x, const CurveState& p) { return x < p.L0; }),
+                           s);
+                found = true;
+                if (std::abs(y(pts[argmax()]) - before) < 1e-10) break;  // [mm]: 1e-7 µm
             }
-            if (improved) {
-                states_.push_back(br.m);
-                points_.push_back({br.m.L0, br.m.ste, CurvePointKind::extremum});
-                best = std::max(best, y(br.m));
+            const CurveState& top = pts[argmax()];
+            if (found && top.L0 != br.a.L0 && top.L0 != br.m.L0 && top.L0 != br.b.L0) {
+                states_.push_back(top);
+                points_.push_back({top.L0, top.ste, CurvePointKind::extremum});
             }
         }
     }
@@ -495,7 +549,7 @@ private:
     const ReliefDesign& relief_;
     double W_;
     const EvaluateOptions& options_;
-    std::vector<double> kinks_;  ///< relief kinks [L0, mm], sorted
+    std::vector<double> kinks_;  ///< relief starts [L0, mm], sorted
     std::vector<CurveState> states_;
     std::vector<CurvePoint> points_;
     int failed_ = 0, solved_ = 0;
@@ -505,7 +559,7 @@ private:
 const char* to_string(CurvePointKind k) {
     switch (k) {
         case CurvePointKind::profile_end: return "profile_end";
-        case CurvePointKind::relief_kink: return "relief_kink";
+        case CurvePointKind::relief_start: return "relief_start";
         case CurvePointKind::contact_change: return "contact_change";
         case CurvePointKind::extremum: return "extremum";
     }

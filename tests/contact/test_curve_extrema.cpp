@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -134,12 +135,12 @@ TEST_CASE("curve points are exact evaluations: contact changes bracketed, profil
                 CHECK(std::abs(near.ste - p.ste_mm) < 20 * 1e-7 * 1e-3);
             }
         }
-        // Relief kinks: each where some pair's contact on the path meets a linear relief start.
+        // Relief starts: each where some pair's contact on the path meets one.
         const std::vector<double> starts{d.pinion.tip_start_roll * g.pinion.rb, d.pinion.root_start_roll * g.pinion.rb,
                                          g.T1T2 - d.gear.tip_start_roll * g.gear.rb, g.T1T2 - d.gear.root_start_roll * g.gear.rb};
         int kinks = 0;
         for (const auto& p : e.curve_points) {
-            if (p.kind != contact::CurvePointKind::relief_kink) continue;
+            if (p.kind != contact::CurvePointKind::relief_start) continue;
             ++kinks;
             double nearest = 1e9;
             for (double L : starts)
@@ -148,9 +149,9 @@ TEST_CASE("curve points are exact evaluations: contact changes bracketed, profil
         }
         INFO(name);
         if (name == "unmodified") CHECK(changes == 2);  // the second pair's loss in recess, the next pair's onset in approach
-        // A parabolic relief starts with zero slope: no kink. The strong relief starts at B and D, which
-        // fall on the profile ends (evaluated there); the last design has its four starts inside the cycle.
-        if (d.shape == ReliefShape::parabolic || name == "unmodified") CHECK(kinks == 0);
+        // The strong reliefs start at B and D, which fall on the profile ends (evaluated there); the last
+        // design has its four starts inside the cycle.
+        if (name == "unmodified" || name == "strong linear relief" || name == "parabolic relief 12 um") CHECK(kinks == 0);
         if (name == "minimum at a relief start") CHECK(kinks == 4);
     }
 }
@@ -168,4 +169,35 @@ TEST_CASE("without located extrema the peak-to-peak is that of the samples", "[c
     CHECK(f.sampled_peak_to_peak_um() == e.sampled_peak_to_peak_um());
     CHECK(f.peak_to_peak_um() > e.peak_to_peak_um());  // the samples miss the narrow maximum of this pair
     for (int i = 0; i < e.ste_mm.size(); ++i) CHECK(e.ste_mm[i] == f.ste_mm[i]);
+}
+
+TEST_CASE("located peak-to-peak of 60 random designs agrees at 64 and 1024 positions", "[contact][ltca][convergence]") {
+    // Random linear and parabolic reliefs over Table 1's ranges (seeded): the curve's peak-to-peak
+    // must not depend on the sampling, however the breakpoints fall between the samples.
+    const io::Case c = paper_case();
+    const PairGeometry& g = c.geometry;
+    const double T = c.config.pair.torque_Nmm;
+    const auto m64 = model_of(c, 0.6, 64), m1024 = model_of(c, 0.6, 1024);
+    std::mt19937 rng(7);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    double worst = 0, worst_samples = 0;
+    for (int k = 0; k < 60; ++k) {
+        ReliefDesign d;
+        d.shape = k % 2 ? ReliefShape::parabolic : ReliefShape::linear;
+        d.pinion = {uni(g.roll1.pitch, g.roll1.tip), uni(0, 40), uni(g.roll1.sap, g.roll1.pitch), uni(0, 40)};
+        d.gear = {uni(g.roll2.pitch, g.roll2.tip), uni(0, 40), uni(g.roll2.sap, g.roll2.pitch), uni(0, 40)};
+        const auto a = m64->evaluate(d, T), b = m1024->evaluate(d, T);
+        REQUIRE(a.ok());
+        REQUIRE(b.ok());
+        const double rel = std::abs(a.peak_to_peak_um() - b.peak_to_peak_um()) / b.peak_to_peak_um();
+        worst = std::max(worst, rel);
+        worst_samples = std::max(worst_samples, std::abs(a.sampled_peak_to_peak_um() - b.peak_to_peak_um()) / b.peak_to_peak_um());
+        INFO("design " << k << ": curve p-p " << a.peak_to_peak_um() << " um at 64 positions, " << b.peak_to_peak_um()
+                       << " um at 1024; max " << 1e3 * a.ste_max_mm << " / " << 1e3 * b.ste_max_mm << " um at L0 "
+                       << a.max_L0 << " / " << b.max_L0 << " mm; min " << 1e3 * a.ste_min_mm << " / " << 1e3 * b.ste_min_mm
+                       << " um at L0 " << a.min_L0 << " / " << b.min_L0 << " mm");
+        CHECK(rel < 1e-5);
+    }
+    WARN("worst relative difference of the curve p-p, 64 against 1024 positions: " << worst
+                                                                                   << "; of the 64 samples alone: " << worst_samples);
 }

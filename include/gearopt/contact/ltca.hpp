@@ -79,7 +79,7 @@ enum class Limit { left, right };
 /// Why a point of the STE curve beyond the N samples was evaluated.
 enum class CurvePointKind {
     profile_end,     ///< one-sided limit where a loaded contact passes onto a tip corner (the STE may jump)
-    relief_kink,     ///< a contact on the path at the start of a linear relief (a kink)
+    relief_start,    ///< a contact on the path at a relief start (a kink if linear, a curvature jump if parabolic)
     contact_change,  ///< a contact starts or stops carrying load (a kink): the two ends of its bracket
     extremum,        ///< a smooth maximum or minimum between samples, refined by parabolic interpolation
 };
@@ -94,7 +94,7 @@ struct CurvePoint {
 
 /// What one evaluation computes besides the N samples.
 struct EvaluateOptions {
-    /// Locate the curve's extrema between the samples (profile ends, relief kinks, contact changes, smooth
+    /// Locate the curve's extrema between the samples (profile ends, relief starts, contact changes, smooth
     /// extrema) so that the peak-to-peak is that of the continuous curve, not of the samples. Needed only
     /// by the peak-to-peak; the mean and harmonics come from the samples.
     bool locate_extrema = true;
