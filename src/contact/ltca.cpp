@@ -237,15 +237,16 @@ bool converged(const LoadSharingResult& r) { return r.status == LoadSharingStatu
 //
 // Δ(L0) is smooth between breakpoints of three kinds: the profile ends (a contact passes between the
 // involute and a tip corner at L = A or E; the Hertz curvature changes there, so Δ may jump), the
-// relief starts (a contact on the path crosses the start of a relief, where the separation's slope
-// jumps for a linear relief and its curvature for a parabolic one, often by a lot), and the contact changes (a candidate starts or stops carrying load; Δ is continuous
-// with a kink). Sampling misses a kink or a jump by O(h); a smooth extremum by O(h²). So the locator
-// (1) evaluates both one-sided limits at the profile ends and the curve at the relief starts, which the
-// design fixes, (2) brackets every contact change seen between two samples of
-// one smooth segment to event_tolerance_mm (Illinois regula falsi on a signed contact measure that is
-// continuous through the change), and (3) refines a smooth maximum or minimum that could exceed the
-// extremes found so far by successive parabolic interpolation. Every value it adds is an exact
-// evaluation. A contact that starts and stops between two samples is not seen (resolution p_b / N).
+// relief starts (a contact on the path crosses the start of a relief, where the separation's slope jumps
+// for a linear relief and its curvature, often by a lot, for a parabolic one), and the contact changes
+// (a candidate starts or stops carrying load; Δ is continuous, C¹ with Hertz contacts). Sampling misses a
+// kink or a jump by O(h), a smooth extremum by O(h²). So the locator (1) evaluates both one-sided limits
+// at the profile ends and the curve at the relief starts, which the design fixes; (2) brackets every
+// contact change seen between two samples of one segment to event_tolerance_mm (a one-sided secant on a
+// signed contact measure that is continuous through the change); (3) probes beside the breakpoints near
+// the extremes and refines the local extremes of each smooth piece by successive parabolic
+// interpolation. Every value it adds is an exact evaluation. A contact that starts and stops between
+// two samples is not seen (resolution p_b / N).
 
 constexpr int kPairLo = -2, kPairs = 6;  // candidate pairs n = −2..3
 
