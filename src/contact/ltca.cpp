@@ -319,13 +319,18 @@ public:
             const LoadSharingResult r = model_.solve(p.position, relief_, W_);
             ++solved_;
             CurveState st = place(state_of(p.position, r, W_, p.segment));
-            if (!st.ok) ++failed_;
+            if (!st.ok) {
+                ++failed_;
+                continue;
+            }
             add(st, CurvePointKind::profile_end);
         }
         for (double L0 : kinks_) {
             const bool sampled = std::any_of(states_.begin(), states_.end(),
                                              [&](const CurveState& s) { return std::abs(s.L0 - L0) <= kEndTol; });
-            if (!sampled) add(evaluate(L0, Limit::right, model_.segment_of(L0)), CurvePointKind::relief_start);
+            if (sampled) continue;
+            const CurveState st = evaluate(L0, Limit::right, model_.segment_of(L0));
+            if (st.ok) add(st, CurvePointKind::relief_start);
         }
         sort();
         // (2) contact changes between neighbours of one segment.
@@ -337,10 +342,11 @@ public:
         if (failed_ == 0) probe_breakpoints();
         sort();
         if (failed_ == 0) refine_extremum(+1);
+        sort();
         if (failed_ == 0) refine_extremum(-1);
 
         out.failed_positions += failed_;
-        out.extrema_located = true;
+        out.extrema_located = failed_ == 0;
         out.located_positions = solved_;
         out.curve_points = std::move(points_);
         std::stable_sort(out.curve_points.begin(), out.curve_points.end(),
@@ -357,6 +363,9 @@ private:
     static constexpr double kEndTol = MeshModel::kProfileEndTolerance;
 
     CurveState evaluate(double L0, Limit limit, int segment) {
+        // A point a hair below a segment's upper end (L0_E or A + p_b) still belongs to that segment.
+        const PairGeometry& g = model_.geometry();
+        if (model_.segment_of(L0) != segment || L0 > g.A + g.p_b - kEndTol) limit = Limit::left;
         const MeshPosition mp = model_.position_at(L0, limit);
         const LoadSharingResult r = model_.solve(mp, relief_, W_);
         ++solved_;
@@ -446,8 +455,8 @@ private:
         for (size_t j = 0; j < base.size() && failed_ == 0; ++j) {
             const CurveState& p = base[j];
             if (!(p.ste >= hi - margin || p.ste <= lo + margin)) continue;
-            const bool breakpoint = p.kink || (j > 0 && !same_piece(base[j - 1], p)) ||
-                                    (j + 1 < base.size() && !same_piece(p, base[j + 1]));
+            const bool breakpoint = p.kink || j == 0 || j + 1 == base.size() || !same_piece(base[j - 1], p) ||
+                                    !same_piece(p, base[j + 1]);
             if (!breakpoint) continue;
             for (int side : {-1, +1}) {
                 const long k = long(j) + side;
@@ -456,8 +465,8 @@ private:
                 if (std::abs(q.L0 - p.L0) < 100 * options_.event_tolerance_mm) continue;
                 const CurveState r = evaluate(p.L0 + 0.01 * (q.L0 - p.L0), Limit::right, p.segment);
                 if (!r.ok) return;
-                if (r.loaded != p.loaded) continue;
-                if (r.ste > std::max(p.ste, q.ste) || r.ste < std::min(p.ste, q.ste))
+                // an exact value either way; kept when it exposes an extreme or a change the samples missed
+                if (r.loaded != p.loaded || r.ste > std::max(p.ste, q.ste) || r.ste < std::min(p.ste, q.ste))
                     add(r, CurvePointKind::extremum);
             }
         }
@@ -514,16 +523,16 @@ private:
                 const CurveState s = evaluate(v->first, Limit::right, br.m.segment);
                 if (!s.ok) return;
                 if (s.loaded != br.m.loaded || s.piece != br.m.piece) {  // a change inside: keep the value, stop
-                    states_.push_back(s);
-                    points_.push_back({s.L0, s.ste, CurvePointKind::extremum});
-                    found = false;
+                    add(s, CurvePointKind::extremum);
                     break;
                 }
                 pts.insert(std::upper_bound(pts.begin(), pts.end(), s.L0,
                                             [](double x, const CurveState& p) { return x < p.L0; }),
                            s);
                 found = true;
-                if (std::abs(y(pts[argmax()]) - before) < 1e-10) break;  // [mm]: 1e-7 µm
+                // converged: the best no longer improves and the new point is next to it
+                const CurveState& now = pts[argmax()];
+                if (std::abs(y(now) - before) < 1e-10 && std::abs(now.L0 - s.L0) < 1e-4) break;  // [mm]
             }
             const CurveState& top = pts[argmax()];
             if (found && top.L0 != br.a.L0 && top.L0 != br.m.L0 && top.L0 != br.b.L0) {
@@ -577,8 +586,8 @@ LoadSharingResult MeshModel::solve(const MeshPosition& mp, const ReliefDesign& r
 SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm, const EvaluateOptions& options) const {
     if (!(torque_Nmm >= 0) || !std::isfinite(torque_Nmm))
         throw input_error("evaluate", "torque_Nmm", torque_Nmm, "the rule: torque >= 0 and finite");
-    require(options.event_tolerance_mm > 0 && options.event_tolerance_mm < 0.01 * geometry_.p_b, "evaluate",
-            "event_tolerance_mm", options.event_tolerance_mm, "the rule: 0 < tolerance < p_b / 100");
+    require(options.event_tolerance_mm >= 1e-8 && options.event_tolerance_mm < 0.01 * geometry_.p_b, "evaluate",
+            "event_tolerance_mm", options.event_tolerance_mm, "the rule: 1e-8 mm <= tolerance < p_b / 100");
     SteEvaluation out;
     out.total_load_N = torque_Nmm / geometry_.pinion.rb;
     const int N = static_cast<int>(positions_.size());
@@ -614,7 +623,8 @@ SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm,
             }
         if (locator) locator->add_sample(mp, r);
     }
-    if (locator && out.ok()) locator->run(out);
+    // Unloaded, no pair carries load and the contact changes cannot be told: the samples' extremes stand.
+    if (locator && out.ok() && out.total_load_N > 0) locator->run(out);
     return out;
 }
 

@@ -20,6 +20,8 @@ GearReliefProblem::GearReliefProblem(std::shared_ptr<const contact::MeshModel> m
     : model_(std::move(model)), shape_(shape), objective_(objective), torque_(torque_Nmm) {
     require(max_magnitude_um > 0 && max_magnitude_um <= 500, "optimizer", "max_magnitude_um", max_magnitude_um,
             "the rule: 0 < magnitude <= 500 um");
+    require(torque_Nmm > 0 && std::isfinite(torque_Nmm), "optimizer", "pair.torque_Nmm", torque_Nmm,
+            "the rule: torque > 0 (unloaded, the STE is only the separation, and its extremes are not located)");
     if (objective_ == GearObjective::harmonics && model_->positions().size() < 15)
         throw input_error("optimizer", "contact.positions", model_->positions().size(),
                           "the rule: the harmonic objective needs at least 15 positions (7 harmonics)");

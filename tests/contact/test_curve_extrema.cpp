@@ -5,6 +5,7 @@
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
+#include <gearopt/optimize/gear_problem.hpp>
 
 #include "support/test_support.hpp"
 
@@ -177,7 +178,9 @@ TEST_CASE("located peak-to-peak of 60 random designs agrees at 64 and 1024 posit
     const io::Case c = paper_case();
     const PairGeometry& g = c.geometry;
     const double T = c.config.pair.torque_Nmm;
-    const auto m64 = model_of(c, 0.6, 64), m1024 = model_of(c, 0.6, 1024);
+    const auto m64 = model_of(c, 0.6, 64), m1024 = model_of(c, 0.6, 1024), dense = model_of(c, 0.6, 2048);
+    contact::EvaluateOptions samples_only;
+    samples_only.locate_extrema = false;
     std::mt19937 rng(7);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     double worst = 0, worst_samples = 0;
@@ -197,7 +200,23 @@ TEST_CASE("located peak-to-peak of 60 random designs agrees at 64 and 1024 posit
                        << a.max_L0 << " / " << b.max_L0 << " mm; min " << 1e3 * a.ste_min_mm << " / " << 1e3 * b.ste_min_mm
                        << " um at L0 " << a.min_L0 << " / " << b.min_L0 << " mm");
         CHECK(rel < 1e-5);
+        // and the located extremes bound every sample of a dense evaluation (an extreme missed at every N
+        // would show here)
+        const auto s = dense->evaluate(d, T, samples_only);
+        CHECK(a.ste_max_mm >= s.ste_mm.maxCoeff() - 1e-11);
+        CHECK(a.ste_min_mm <= s.ste_mm.minCoeff() + 1e-11);
     }
     WARN("worst relative difference of the curve p-p, 64 against 1024 positions: " << worst
                                                                                    << "; of the 64 samples alone: " << worst_samples);
+}
+
+TEST_CASE("unloaded, the extremes are those of the samples and the optimizer refuses zero torque", "[contact][ltca][extreme]") {
+    const io::Case c = paper_case();
+    const auto m = model_of(c, 0.6, 64);
+    const auto e = m->evaluate(strong_relief(c.geometry, 20.0), 0.0);
+    REQUIRE(e.ok());
+    CHECK_FALSE(e.extrema_located);
+    CHECK(e.peak_to_peak_um() == e.sampled_peak_to_peak_um());
+    REQUIRE_THROWS_WITH(opt::GearReliefProblem(m, ReliefShape::linear, opt::GearObjective::peak_to_peak, 0.0),
+                        Catch::Contains("pair.torque_Nmm") && Catch::Contains("torque > 0"));
 }

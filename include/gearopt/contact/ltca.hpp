@@ -8,7 +8,10 @@
 // teeth — with their contact points, normals, moment-arm ratios c_i, rigid gaps, Hertz data and the
 // global compliance matrix Λ (both bodies, tooth-to-tooth coupling). Query (evaluate, thread-safe):
 // the separations from the relief of both flanks, then the complementarity problem with torque balance
-// at each position (contact::solve_load_sharing), giving the STE Δ on the line of action.
+// at each position (contact::solve_load_sharing), giving the STE Δ on the line of action; then, unless
+// switched off, the extremes of the continuous curve Δ(L0) between the samples (profile ends, relief
+// starts, contact changes, smooth extremes), each an exact evaluation at a position built on the fly, so
+// that the peak-to-peak is that of the curve.
 //
 // Conventions: global frame with the pinion centre at the origin and the gear centre at (0, a_w); the
 // pinion drives clockwise with the right flanks of its teeth (tooth frames as in geometry/gear.hpp).
@@ -81,11 +84,13 @@ enum class CurvePointKind {
     profile_end,     ///< one-sided limit where a loaded contact passes onto a tip corner (the STE may jump)
     relief_start,    ///< a contact on the path at a relief start (a kink if linear, a curvature jump if parabolic)
     contact_change,  ///< a contact starts or stops carrying load (a kink): the two ends of its bracket
-    extremum,        ///< a smooth maximum or minimum between samples, refined by parabolic interpolation
+    extremum,        ///< a smooth maximum or minimum between samples (refined by parabolic interpolation or
+                     ///< exposed by a probe beside a breakpoint), or a contact change such a point revealed
 };
 const char* to_string(CurvePointKind k);
 
-/// An exact evaluation of the STE curve Δ(L0) at a position located between the samples.
+/// An exact evaluation of the STE curve Δ(L0) at a position located between the samples. At a profile
+/// end the left limit comes before the right one in SteEvaluation::curve_points.
 struct CurvePoint {
     double L0 = 0;        ///< [mm from T1], in [A, A + p_b]
     double ste_mm = 0;
@@ -95,8 +100,9 @@ struct CurvePoint {
 /// What one evaluation computes besides the N samples.
 struct EvaluateOptions {
     /// Locate the curve's extrema between the samples (profile ends, relief starts, contact changes, smooth
-    /// extrema) so that the peak-to-peak is that of the continuous curve, not of the samples. Needed only
-    /// by the peak-to-peak; the mean and harmonics come from the samples.
+    /// extrema) so that the peak-to-peak is that of the continuous curve, not of the samples. Needed by
+    /// the peak-to-peak and the exact extent of the loaded contact (loaded_L_min/max); the mean and the
+    /// harmonics come from the samples. Skipped at zero torque (no pair carries load).
     bool locate_extrema = true;
     double event_tolerance_mm = 1e-6;  ///< width of the bracket that locates a contact change on the line of action
 };
@@ -106,11 +112,11 @@ struct SteEvaluation {
     std::vector<PositionResult> positions;
     Eigen::VectorXd ste_mm;            ///< N values
     double total_load_N = 0;           ///< W = T1 / r_b1
-    int failed_positions = 0;          ///< positions (samples or curve points) whose load sharing did not converge
+    int failed_positions = 0;          ///< solved positions (samples or the locator's) that did not converge
     bool ok() const { return failed_positions == 0; }
 
     std::vector<CurvePoint> curve_points;  ///< located between the samples (empty unless locate_extrema)
-    bool extrema_located = false;
+    bool extrema_located = false;          ///< the locator ran and every one of its solves converged
     int located_positions = 0;             ///< mesh positions solved beyond the samples to locate them
     /// Extrema of the STE over the samples and the curve points, and where they are [mm, mm from T1].
     double ste_max_mm = 0, ste_min_mm = 0, max_L0 = 0, min_L0 = 0;
@@ -122,8 +128,9 @@ struct SteEvaluation {
     double sampled_peak_to_peak_um() const { return 1e3 * (ste_mm.maxCoeff() - ste_mm.minCoeff()); }
 };
 
-/// A precomputed one-sided limit at a profile end: the pair at E passes onto the pinion tip at
-/// L0 = A + frac((E − A)/p_b) p_b, the pair at A onto the gear tip at L0 = A + p_b (≡ A). These split
+/// A precomputed one-sided limit at a profile end: as L0 grows, the pair at E passes from the path onto
+/// the pinion tip at L0 = A + frac((E − A)/p_b) p_b, and the pair entering passes from the gear tip onto
+/// the path at L0 = A + p_b (≡ A). These split
 /// the cycle into smooth segments 0 and 1 (one segment if both ends fall at A).
 struct ProfileEndPosition {
     MeshPosition position;
@@ -196,7 +203,7 @@ namespace gearopt::contact {
 struct SteSummary {
     double peak_to_peak_um = 0;              ///< of the STE curve (SteEvaluation::peak_to_peak_um)
     double sampled_peak_to_peak_um = 0;      ///< of the N samples alone
-    bool extrema_located = false;            ///< the curve's extrema between the samples were located
+    bool extrema_located = false;          ///< the locator ran and every one of its solves converged            ///< the curve's extrema between the samples were located
     double mean_um = 0;
     std::vector<Harmonic> harmonics_um;      ///< first K harmonics of the mesh frequency
     double harmonic_objective_um = 0;        ///< mean of the first seven amplitudes
