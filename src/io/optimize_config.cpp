@@ -94,7 +94,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
     if (const toml::table* t = config.document["robust"].as_table()) {
         TableReader r(f, *t, "robust");
         reliability::RobustSettings rs;
-        rs.samples = static_cast<std::size_t>(r.integer_or("samples", 16, [](long long v) { return v >= 2 && v <= 10000; }, "2 <= samples <= 10000"));
+        rs.samples = static_cast<std::size_t>(r.integer_or("samples", 32, [](long long v) { return v >= 2 && v <= 10000; }, "2 <= samples <= 10000"));
         rs.k = r.number_or("k", 1.0, [](double v) { return v >= 0 && v <= 10; }, "0 <= k <= 10");
         rs.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, [](long long v) { return v >= 0; }, "seed >= 0"));
         rs.tolerance.mag_tol_um = r.number_or("tol_mag_um", 1.0, [](double v) { return v > 0; }, "tolerance > 0 um");

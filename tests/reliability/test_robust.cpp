@@ -64,7 +64,7 @@ TEST_CASE("case D: the robust optimum has a lower Monte Carlo mean p-p than the 
         return pol.best_value < ga.best_value ? pol.best_x : ga.best_x;
     };
     const std::vector<double> x_nominal = optimise(*p);
-    reliability::RobustSettings rs;  // 16 common error vectors, k = 1, the paper's tolerances
+    reliability::RobustSettings rs;  // 32 common error vectors (with 16 the optimum overfits them), k = 1
     rs.seed = 1000;
     const reliability::RobustReliefProblem robust(p, rs);
     const std::vector<double> x_robust = optimise(robust);

@@ -20,7 +20,7 @@ namespace gearopt::reliability {
 
 struct RobustSettings {
     ToleranceModel tolerance;
-    std::size_t samples = 16;  ///< M, >= 2
+    std::size_t samples = 32;  ///< M, >= 2 (16 overfit them on paper case D; README)
     double k = 1.0;            ///< weight of the std, >= 0
     std::uint64_t seed = 1;    ///< of the common random numbers
     void validate(const std::string& where) const;
