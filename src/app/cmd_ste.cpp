@@ -111,12 +111,15 @@ int run_ste(const SteOptions& o) {
 
 Command register_ste(CLI::App& app) {
     auto o = std::make_shared<SteOptions>();
-    auto* sub = app.add_subcommand("ste", "Static transmission error of one design (exact evaluator: FE + Hertz + LTCA)");
+    auto* sub = app.add_subcommand(
+        "ste", "Static transmission error of one design (exact evaluator: FE + Hertz + LTCA). The peak-to-peak is that of "
+               "the continuous curve: profile ends, relief starts, contact changes and smooth extremes between the samples "
+               "are located and evaluated exactly (ste_curve_points.csv); mean and harmonics come from the samples");
     sub->add_option("config", o->config, "case file (TOML)")->required();
     sub->add_option("--relief", o->relief,
                     "relief to analyse instead of the config's: a TOML file with a [relief] table, or the "
                     "result.json of gearopt optimize");
-    sub->add_option("--positions", o->positions, "mesh positions over one base pitch (default: [contact] positions, 64)");
+    sub->add_option("--positions", o->positions, "mesh positions over one base pitch (default: [contact] positions, 64); the samples of the mean, the harmonics and ste.csv");
     sub->add_option("--torque-Nmm", o->torque, "pinion torque instead of the config's [N mm]");
     sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");
     sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
