@@ -37,7 +37,7 @@ Bracket body_bracket(double s, double c1, double c2) {
     return {value, value - 0.5 * s * (c1 / root - c2 * dh)};
 }
 
-void validate_body(const HertzBody& b, const std::string& where, const std::string& prefix) {
+void validate_body(const HertzBody& b, std::string_view where, const std::string& prefix) {
     require(std::isfinite(b.youngs_modulus) && b.youngs_modulus > 0, where, prefix + ".youngs_modulus",
             b.youngs_modulus, "0 < E < inf [MPa]");
     require(b.poisson_ratio >= 0 && b.poisson_ratio < 0.5, where, prefix + ".poisson_ratio", b.poisson_ratio,
@@ -73,8 +73,7 @@ bool hertz_contact_is_valid(const HertzContact& c) noexcept {
            (std::isfinite(c.body1.radius_of_curvature) || std::isfinite(c.body2.radius_of_curvature));
 }
 
-void validate_hertz_contact(const HertzContact& c, const std::string& where) {
-    // Fast path first: this runs inside every load-sharing solve, and messages cost allocations.
+void validate_hertz_contact(const HertzContact& c, std::string_view where) {
     if (hertz_contact_is_valid(c)) return;
     require(std::isfinite(c.face_width) && c.face_width > 0, where, "face_width", c.face_width,
             "0 < b < inf [mm]");
@@ -113,7 +112,7 @@ LocalApproach hertz_approach(const HertzContact& c, double load) {
 }
 
 HertzLaw::HertzLaw(const HertzContact& c) {
-    if (!hertz_contact_is_valid(c)) validate_hertz_contact(c, "HertzContact");
+    validate_hertz_contact(c, "HertzContact");
     face_width_ = c.face_width;
     width_per_root_ = width_per_root_load(c) / std::sqrt(c.face_width);
     const auto body = [](const HertzBody& b) {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace gearopt {
 
@@ -27,18 +28,18 @@ public:
 
 /// "FILE: KEY = VALUE violates RULE" — the one format of every input error.
 template <class Value>
-[[nodiscard]] InputError input_error(const std::string& where, const std::string& key, const Value& value,
-                                     const std::string& rule) {
+[[nodiscard]] InputError input_error(std::string_view where, std::string_view key, const Value& value,
+                                     std::string_view rule) {
     std::ostringstream s;
     s.precision(12);
     s << where << ": " << key << " = " << value << " violates " << rule;
     return InputError(s.str());
 }
 
-/// Throws InputError unless `ok`.
+/// Throws InputError unless `ok`. The texts are views, so a check that passes builds no string (it runs on
+/// hot paths: every Hertz evaluation, every Kriging prediction).
 template <class Value>
-void require(bool ok, const std::string& where, const std::string& key, const Value& value,
-             const std::string& rule) {
+void require(bool ok, std::string_view where, std::string_view key, const Value& value, std::string_view rule) {
     if (!ok) throw input_error(where, key, value, rule);
 }
 

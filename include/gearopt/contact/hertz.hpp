@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace gearopt::contact {
 
@@ -39,7 +40,7 @@ struct LocalApproach {
 bool hertz_contact_is_valid(const HertzContact& c) noexcept;
 
 /// Throws InputError (naming `where`) unless every field of `c` is in its documented range.
-void validate_hertz_contact(const HertzContact& c, const std::string& where);
+void validate_hertz_contact(const HertzContact& c, std::string_view where);
 
 /// Hertz half-width a [mm] under load `load` [N] ≥ 0.
 double hertz_half_width(const HertzContact& c, double load);
