@@ -121,9 +121,8 @@ int run_optimize(const OptimizeOptions& o) {
     double objective_value = problem.objective_of(final_e);
     if (robust) {
         robust_value = robust->statistics(best_x);
-        const auto v = robust->evaluate(best_x);
-        if (!robust_value || !v) throw NumericalError("the robust objective of the optimum failed on re-evaluation");
-        objective_value = *v;
+        if (!robust_value) throw NumericalError("the robust objective of the optimum failed on re-evaluation");
+        objective_value = robust->objective_of(*robust_value);
     }
     if (objective_value != best)
         throw NumericalError("certification failed: re-evaluation gave " + io::num(objective_value, 17) + " instead of " +

@@ -50,7 +50,7 @@ std::optional<RobustValue> RobustReliefProblem::statistics(std::span<const doubl
 std::optional<double> RobustReliefProblem::evaluate(std::span<const double> x) const {
     const auto s = statistics(x);
     if (!s) return std::nullopt;
-    return s->mean_um + settings_.k * s->std_um;
+    return objective_of(*s);
 }
 
 }  // namespace gearopt::reliability

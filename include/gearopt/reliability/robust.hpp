@@ -39,6 +39,8 @@ public:
     opt::Bounds bounds() const override { return nominal_->bounds(); }
     /// mean + k std of the p-p over the M common error vectors [µm]; nullopt if any sample fails.
     std::optional<double> evaluate(std::span<const double> x) const override;
+    /// The objective mean + k std of statistics already computed (what evaluate returns for them).
+    double objective_of(const RobustValue& s) const { return s.mean_um + settings_.k * s.std_um; }
     std::string name() const override { return "robust gear relief (mean + k std of the peak to peak)"; }
 
     /// The mean and std behind evaluate(x).
