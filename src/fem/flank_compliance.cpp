@@ -306,11 +306,11 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     for (int i = 0; i < n; ++i) c.roll[i] = std::sqrt(xi_lo * xi_lo + (xi_tip * xi_tip - xi_lo * xi_lo) * i / (n - 1.0));
     c.tip_corner = g.involute_point(g.ra);
 
-    // Stiffness, bore clamped, one factorization.
+    // Stiffness, bore clamped: every prescribed value is zero, so K_ff assembled directly is all that is
+    // needed (no lift in reduce_load). One factorization.
     const PlaneStrainMaterial material{g.E, g.nu};
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(mesh, material);
     const DofMap dofs(mesh.dof_count(), clamp_nodes(body.bore_nodes));
-    const CholmodFactor factor(dofs.reduce_matrix(K));
+    const CholmodFactor factor(assemble_stiffness(mesh, material, dofs));
 
     // Load cases: n distributed normal loads on tooth 0's right flank, then tip-corner x and y.
     const std::vector<BoundaryEdge> boundary = boundary_edges(mesh);
@@ -350,7 +350,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     }
     F(dof_index(body.tip_corner_node, 0), n) = 1.0;
     F(dof_index(body.tip_corner_node, 1), n + 1) = 1.0;
-    const Eigen::MatrixXd U = dofs.expand(factor.solve(dofs.reduce_load(K, F)));
+    const Eigen::MatrixXd U = dofs.expand(factor.solve(dofs.reduce_load({}, F)));
     if (!U.allFinite()) throw NumericalError("FE solve of the " + g.name + " returned non-finite displacements");
 
     // Readings at the reference points of teeth −K..K.
@@ -362,7 +362,6 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     c.flank_from_tip.assign(offsets, Eigen::MatrixXd(n, 2));
     c.tip_from_flank.assign(offsets, Eigen::MatrixXd(2, n));
     c.tip_from_tip.assign(offsets, Eigen::Matrix2d::Zero());
-    Eigen::VectorXd col;
     for (int k = -c.max_offset; k <= c.max_offset; ++k) {
         const int ko = k + c.max_offset;
         std::vector<PointWeights> w(n);
@@ -373,7 +372,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         }
         const PointWeights wt = locator.locate(to_tooth(tip_ref, k, g.z));
         for (int j = 0; j < n + 2; ++j) {
-            col = U.col(j);
+            const auto col = U.col(j);
             const Eigen::Vector2d ut = from_tooth(interpolate(wt, col), k, g.z);
             for (int i = 0; i < n; ++i) {
                 const double approach = -interpolate(w[i], col).dot(nk[i]);
