@@ -85,6 +85,17 @@ MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::Fl
                      const ContactSettings& settings)
     : geometry_(g), c1_(std::move(pinion)), c2_(std::move(gear)), settings_(settings) {
     settings.validate("contact settings");
+    const GearGeometry &g1 = g.pinion, &g2 = g.gear;
+    frame_.u = {std::cos(g.alpha_w), std::sin(g.alpha_w)};
+    frame_.T1 = g1.rb * Eigen::Vector2d(-std::sin(g.alpha_w), std::cos(g.alpha_w));
+    frame_.O2 = {0, g.a_w};
+    frame_.b = std::min(g1.face_width, g2.face_width);
+    frame_.xi_tip1 = g1.roll_angle(g1.ra);
+    frame_.xi_tip2 = g2.roll_angle(g2.ra);
+    frame_.tip1 = g1.involute_point(g1.ra);
+    frame_.tip2 = g2.involute_point(g2.ra);
+    frame_.tip_normal1 = involute_normal(g1, g1.ra);
+    frame_.tip_normal2 = involute_normal(g2, g2.ra);
     const int N = settings.positions;
     positions_.reserve(N);
     for (int i = 0; i < N; ++i) positions_.push_back(position_at(g.A + g.p_b * i / N, Limit::right));
@@ -105,11 +116,8 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
     const GearGeometry& g1 = g.pinion;
     const GearGeometry& g2 = g.gear;
     const double rb1 = g1.rb, rb2 = g2.rb;
-    const Eigen::Vector2d u(std::cos(g.alpha_w), std::sin(g.alpha_w));
-    const Eigen::Vector2d T1 = rb1 * Eigen::Vector2d(-std::sin(g.alpha_w), std::cos(g.alpha_w));
-    const Eigen::Vector2d O2(0, g.a_w);
-    const double b = std::min(g1.face_width, g2.face_width);
-    const double xi_tip1 = g1.roll_angle(g1.ra), xi_tip2 = g2.roll_angle(g2.ra);
+    const Eigen::Vector2d &u = frame_.u, &T1 = frame_.T1, &O2 = frame_.O2;
+    const double b = frame_.b, xi_tip1 = frame_.xi_tip1, xi_tip2 = frame_.xi_tip2;
     constexpr double end_tol = kProfileEndTolerance;
 
     auto place = [&](double L) -> std::optional<Placement> {
@@ -148,7 +156,7 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
             c.hertz = hertz(L, g.T1T2 - L);
         } else if (c.kind == ContactKind::pinion_tip) {
             // Recess: the pinion tip corner against the gear flank.
-            const Eigen::Vector2d Xc = rot_cw(g1.involute_point(g1.ra), pl->psi1);
+            const Eigen::Vector2d Xc = rot_cw(frame_.tip1, pl->psi1);
             const Eigen::Vector2d Xg = rot_cw(-(Xc - O2), -pl->psi2);  // gear tooth frame: p_g = O2 − R(ψ2) p
             const auto foot = flank_foot(g2, Xg);
             if (!foot || !c2_.covers(foot->roll)) continue;
@@ -158,13 +166,13 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
             const Eigen::Vector2d N2 = -rot_cw(foot->normal, pl->psi2);  // gear outward normal, global
             c.c = cross(Xc, N2) / rb1;
             c.d1 = rot_cw(N2, -pl->psi1);                 // force on the pinion tip (pinion tooth frame)
-            const Eigen::Vector2d n1tip = rot_cw(involute_normal(g1, g1.ra), pl->psi1);
+            const Eigen::Vector2d n1tip = rot_cw(frame_.tip_normal1, pl->psi1);
             c.tip_relief_factor = -n1tip.dot(N2);
             c.point = Xc;
             c.hertz = hertz(settings_.tip_edge_radius_mm, rb2 * foot->roll);
         } else {
             // Approach: the gear tip corner against the pinion flank.
-            const Eigen::Vector2d Xg = O2 - rot_cw(g2.involute_point(g2.ra), pl->psi2);  // global
+            const Eigen::Vector2d Xg = O2 - rot_cw(frame_.tip2, pl->psi2);  // global
             const auto foot = flank_foot(g1, rot_cw(Xg, -pl->psi1));
             if (!foot || !c1_.covers(foot->roll)) continue;
             c.rigid_gap = foot->gap;
@@ -174,7 +182,7 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
             const Eigen::Vector2d Q1 = rot_cw(g1.involute_point(g1.radius_at_roll(foot->roll)), pl->psi1);
             c.c = cross(Q1, -n1) / rb1;
             c.d2 = rot_cw(-n1, -pl->psi2);  // force +n1 on the gear tip, in its tooth frame (v_t = −R(ψ2)ᵀ v)
-            const Eigen::Vector2d n2tip = -rot_cw(involute_normal(g2, g2.ra), pl->psi2);
+            const Eigen::Vector2d n2tip = -rot_cw(frame_.tip_normal2, pl->psi2);
             c.tip_relief_factor = -n2tip.dot(n1);
             c.point = Xg;
             c.hertz = hertz(rb1 * foot->roll, settings_.tip_edge_radius_mm);

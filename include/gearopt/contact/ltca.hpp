@@ -170,6 +170,13 @@ private:
     PairGeometry geometry_;
     fem::FlankCompliance c1_, c2_;
     ContactSettings settings_;
+    /// What position_at needs of the geometry alone, computed once (it runs per located point).
+    struct Frame {
+        Eigen::Vector2d u, T1, O2;            ///< line of action direction, its start, the gear centre
+        double b = 0, xi_tip1 = 0, xi_tip2 = 0;
+        Eigen::Vector2d tip1, tip2;           ///< tip corners in their tooth frames
+        Eigen::Vector2d tip_normal1, tip_normal2;  ///< involute normals at the tip circles (tooth frames)
+    } frame_;
     std::vector<MeshPosition> positions_;
     double L0_E_ = 0;  ///< where the pair at E passes onto the pinion tip, 0 if that falls at A
     std::vector<ProfileEndPosition> profile_ends_;
