@@ -24,7 +24,6 @@ constexpr double pi = std::numbers::pi;
 Eigen::Vector2d rot_cw(const Eigen::Vector2d& v, double psi) {
     return {v.x() * std::cos(psi) + v.y() * std::sin(psi), -v.x() * std::sin(psi) + v.y() * std::cos(psi)};
 }
-double polar_angle(const Eigen::Vector2d& p) { return std::atan2(p.x(), p.y()); }
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 /// Signed gap from an external point (tooth frame) to the right-hand involute along its normal, and the

@@ -53,7 +53,6 @@ std::uint64_t fnv1a(const void* data, size_t n, std::uint64_t h = 14695981039346
     return h;
 }
 
-double polar_angle(const Eigen::Vector2d& p) { return std::atan2(p.x(), p.y()); }
 
 // ---- binary cache -------------------------------------------------------------------------------
 struct Writer {

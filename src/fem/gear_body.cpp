@@ -15,7 +15,6 @@ constexpr double pi = std::numbers::pi;
 
 /// Point at radius R and polar angle ψ measured clockwise from +y.
 Eigen::Vector2d polar(double R, double psi) { return {R * std::sin(psi), R * std::cos(psi)}; }
-double polar_angle(const Eigen::Vector2d& p) { return std::atan2(p.x(), p.y()); }
 Eigen::Vector2d mirror(const Eigen::Vector2d& p) { return {-p.x(), p.y()}; }
 
 Curve polar_arc(double R, double psi0, double psi1) {

@@ -129,7 +129,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
             const Eigen::Vector2d p = g.fillet_point(gamma);
             const double R = p.norm();
             if (R <= g.rb) return -1.0;  // below the base circle: no involute to cross
-            return std::atan2(p.x(), p.y()) - g.involute_half_angle(R);
+            return polar_angle(p) - g.involute_half_angle(R);
         };
         const int n = 4000;
         double best_R = g.rb, best_gamma = g.alpha;

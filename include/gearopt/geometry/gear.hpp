@@ -9,11 +9,15 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace gearopt {
+
+/// Polar angle of a point measured clockwise from the +y axis (the tooth axis of the tooth frames) [rad].
+inline double polar_angle(const Eigen::Vector2d& p) { return std::atan2(p.x(), p.y()); }
 
 /// One gear as the user gives it (the paper's Table 2 row, or an ISO-style rack description).
 struct GearInput {
