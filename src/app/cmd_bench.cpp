@@ -4,6 +4,7 @@
 // break-even exact-evaluation cost of the surrogate GA against the paper's GA (benchmark.hpp).
 // Writes bench.json, traces.csv, summary.csv and SVG plots.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
@@ -104,11 +105,10 @@ int run_bench(const BenchOptions& o) {
     require_analysable(c.geometry, o.config);
     const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
     io::OptimizeSettings s = io::read_optimize_settings(c.config);
-    for (const auto& w : c.geometry.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    print_warnings(c.geometry);
     io::OutputDir out = io::OutputDir::create(o.out, "bench");
 
-    std::cerr << "gearopt bench: flank compliance of both gears (FE), built once for all runs...\n";
-    const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, es);
+    const contact::MeshModelBuild build = build_model("bench", c.geometry, es, ", built once for all runs...");
     const opt::GearReliefProblem base(build.model, s.shape, s.objective, c.config.pair.torque_Nmm, s.max_magnitude_um);
     const opt::DelayedProblem delayed(base, o.extra_cost_ms);
     const opt::Problem& problem = o.extra_cost_ms > 0.0 ? static_cast<const opt::Problem&>(delayed) : base;

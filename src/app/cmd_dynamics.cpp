@@ -5,6 +5,7 @@
 // every steady state classified by shooting and Floquet multipliers. Writes dynamics.json, sweep.csv and
 // SVG plots; prints where period doubling, contact loss and the largest amplitudes occur.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/contact/ste_analysis.hpp>
@@ -84,12 +85,11 @@ int run_dynamics(const DynamicsOptions& o) {
     const ReliefDesign baseline = o.relief ? io::load_relief_file(*o.relief, c.geometry) : c.relief;
     std::optional<ReliefDesign> compare;
     if (o.compare) compare = io::load_relief_file(*o.compare, c.geometry);
-    for (const auto& w : c.geometry.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    print_warnings(c.geometry);
     io::OutputDir out = io::OutputDir::create(o.out, "dynamics");
 
     const auto t0 = std::chrono::steady_clock::now();
-    std::cerr << "gearopt dynamics: flank compliance of both gears (FE)...\n";
-    const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, evs);
+    const contact::MeshModelBuild build = build_model("dynamics", c.geometry, evs);
     std::cerr << "gearopt dynamics: mesh stiffness from the STE at " << s.samples << " positions per mesh cycle\n";
     std::vector<io::DesignDynamics> designs;
     designs.push_back(analyse_design("baseline", o.relief ? *o.relief : (c.config.relief.given ? "config relief" : "no relief"),

@@ -1,6 +1,7 @@
 // `gearopt geometry CONFIG [--out DIR]`: calculation sheet, geometry.json, profile.csv, kchart.csv and
 // SVG plots (tooth profiles in mesh at the pitch point, K-chart).
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <gearopt/geometry/profile.hpp>
 #include <gearopt/io/config.hpp>
@@ -39,7 +40,7 @@ io::Series placed_tooth(const PairGeometry& g, int gi, const std::vector<Profile
 int run_geometry(const GeometryOptions& o) {
     const io::Case c = io::load_case(o.config);
     const PairGeometry& g = c.geometry;
-    for (const auto& w : g.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    print_warnings(g);
     std::cout << io::calculation_sheet(g, c.relief, c.config.title);
 
     io::OutputDir out = io::OutputDir::create(o.out, "geometry");
@@ -59,16 +60,11 @@ int run_geometry(const GeometryOptions& o) {
     io::write_text(out.file("profile.csv"), profile.str());
 
     io::CsvTable kc{{"gear", "roll_angle_deg", "diameter_mm", "relief_um"}, {}};
-    io::PlotSpec kplot{"K-chart (" + std::string(to_string(c.relief.shape)) + " relief)", "roll angle [deg]",
-                       "deviation from the involute [um]", {}, false, false, false, "", 900, 500};
-    for (int gi = 0; gi < 2; ++gi) kplot.series.push_back({gi == 0 ? "pinion" : "gear", {}, {}, "lines lw 2"});
-    for (const auto& p : kchart(c.relief, g)) {
+    const std::vector<KChartPoint> kpoints = kchart(c.relief, g);
+    for (const auto& p : kpoints)
         kc.add({p.gear_index == 0 ? "pinion" : "gear", io::num(p.roll_deg), io::num(p.diameter_mm), io::num(p.relief_um)});
-        kplot.series[p.gear_index].x.push_back(p.roll_deg);
-        kplot.series[p.gear_index].y.push_back(-p.relief_um);
-    }
     io::write_text(out.file("kchart.csv"), kc.str());
-    io::write_plot(out.file("kchart"), kplot);
+    io::write_plot(out.file("kchart"), kchart_plot(kpoints, "K-chart (" + std::string(to_string(c.relief.shape)) + " relief)"));
 
     io::PlotSpec mesh{"Tooth profiles in mesh at the operating pitch point", "x [mm]", "y [mm]", {}, true, false,
                       false, "", 900, 800};

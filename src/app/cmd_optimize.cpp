@@ -2,6 +2,7 @@
 // the paper's GA or the Kriging-prescreened GA on the 8 relief parameters, then an NLopt polish; every
 // reported value is an exact evaluation ("certified"). Writes result.json, history.csv and SVG plots.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
@@ -69,11 +70,10 @@ int run_optimize(const OptimizeOptions& o) {
         s.ga.threads = static_cast<unsigned>(*o.threads);
     }
     s.surrogate.ga = s.ga;
-    for (const auto& w : c.geometry.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    print_warnings(c.geometry);
     io::OutputDir out = io::OutputDir::create(o.out, "optimize");
 
-    std::cerr << "gearopt optimize: flank compliance of both gears (FE)...\n";
-    const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, es);
+    const contact::MeshModelBuild build = build_model("optimize", c.geometry, es);
     const double torque = c.config.pair.torque_Nmm;
     const auto nominal = std::make_shared<const opt::GearReliefProblem>(build.model, s.shape, s.objective, torque, s.max_magnitude_um);
     const opt::GearReliefProblem& problem = *nominal;
@@ -211,10 +211,7 @@ int run_optimize(const OptimizeOptions& o) {
                   {"optimized (p-p " + io::num(fin.peak_to_peak_um, 4) + " um)", ca.roll_deg, ca.ste_um, "lines lw 2"}};
     io::write_plot(out.file("ste_before_after"), ste);
 
-    io::PlotSpec kp{"K-chart of the optimum", "roll angle [deg]", "deviation from the involute [um]", {}, false, false, false, "", 900, 500};
-    kp.series = {{"pinion", {}, {}, "lines lw 2"}, {"gear", {}, {}, "lines lw 2"}};
-    for (const auto& p : kchart(design, c.geometry)) kp.series[p.gear_index].x.push_back(p.roll_deg), kp.series[p.gear_index].y.push_back(-p.relief_um);
-    io::write_plot(out.file("kchart"), kp);
+    io::write_plot(out.file("kchart"), kchart_plot(kchart(design, c.geometry), "K-chart of the optimum"));
 
     const auto dir = out.commit();
     std::cout << "\nwrote " << dir.string() << "/{result.json, history.csv, convergence.svg, ste_before_after.svg, kchart.svg}\n";

@@ -4,6 +4,7 @@
 // Writes reliability.json, samples.csv and SVG plots (histogram with the Gaussian fit, the bands,
 // the sensitivity). The result must come from the gear pair of CONFIG (its recorded geometry is compared).
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
@@ -178,11 +179,10 @@ int run_reliability(const ReliabilityOptions& o) {
                               : c.config.pair.torque_Nmm;
     require(torque >= 0, o.result, "torque_Nmm", torque, "the rule: torque >= 0");
     const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
-    for (const auto& w : c.geometry.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    print_warnings(c.geometry);
     io::OutputDir out = io::OutputDir::create(o.out, "reliability");
 
-    std::cerr << "gearopt reliability: flank compliance of both gears (FE)...\n";
-    const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, es);
+    const contact::MeshModelBuild build = build_model("reliability", c.geometry, es);
     const opt::GearReliefProblem problem(build.model, nominal.shape, opt::GearObjective::peak_to_peak, torque);
     const reliability::ReliabilityStudy st = reliability::run_reliability(problem, nominal, rs);
 

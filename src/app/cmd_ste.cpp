@@ -1,6 +1,7 @@
 // `gearopt ste CONFIG [--relief FILE] [--positions N] [--out DIR]`: the exact evaluator on one design —
 // STE over a mesh cycle, its harmonics, the mesh stiffness and ω_n; ste.json, ste.csv and SVG plots.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
@@ -37,11 +38,10 @@ int run_ste(const SteOptions& o) {
     const double torque = o.torque ? *o.torque : c.config.pair.torque_Nmm;
     require(torque >= 0, "--torque-Nmm", "T", torque, "the rule: torque >= 0");
     const ReliefDesign relief = o.relief ? io::load_relief_file(*o.relief, c.geometry) : c.relief;
-    for (const auto& w : c.geometry.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+    print_warnings(c.geometry);
     io::OutputDir out = io::OutputDir::create(o.out, "ste");
 
-    std::cerr << "gearopt ste: flank compliance of both gears (FE)...\n";
-    const contact::MeshModelBuild build = contact::build_mesh_model(c.geometry, settings);
+    const contact::MeshModelBuild build = build_model("ste", c.geometry, settings);
     const contact::MeshModel& model = *build.model;
     contact::SteEvaluation e = model.evaluate(relief, torque);
     // Median time of complete evaluations (the first one above warmed the caches).

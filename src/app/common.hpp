@@ -1,0 +1,36 @@
+// Steps the subcommands take the same way: print the geometry's warnings, build the mesh model (FE
+// compliance of both gears, or its cached copy) with a progress line on stderr, plot a K-chart.
+#pragma once
+
+#include <gearopt/contact/ltca.hpp>
+#include <gearopt/geometry/gear.hpp>
+#include <gearopt/geometry/relief.hpp>
+#include <gearopt/io/plot.hpp>
+
+#include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gearopt::app {
+
+inline void print_warnings(const PairGeometry& g) {
+    for (const auto& w : g.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+}
+
+/// `command`: the subcommand's name in the progress line; `note`: what follows "(FE)" in it.
+inline contact::MeshModelBuild build_model(std::string_view command, const PairGeometry& g,
+                                           const contact::EvaluatorSettings& settings, std::string_view note = "...") {
+    std::cerr << "gearopt " << command << ": flank compliance of both gears (FE)" << note << "\n";
+    return contact::build_mesh_model(g, settings);
+}
+
+/// The K-chart plot (deviation from the involute against roll angle, pinion and gear) of `points`.
+inline io::PlotSpec kchart_plot(const std::vector<KChartPoint>& points, std::string title) {
+    io::PlotSpec k{std::move(title), "roll angle [deg]", "deviation from the involute [um]", {}, false, false, false, "", 900, 500};
+    k.series = {{"pinion", {}, {}, "lines lw 2"}, {"gear", {}, {}, "lines lw 2"}};
+    for (const auto& p : points) k.series[p.gear_index].x.push_back(p.roll_deg), k.series[p.gear_index].y.push_back(-p.relief_um);
+    return k;
+}
+
+}  // namespace gearopt::app
