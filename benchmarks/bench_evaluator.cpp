@@ -28,6 +28,8 @@
 #include <gearopt/geometry/profile.hpp>
 #include <gearopt/io/config.hpp>
 
+#include "../tests/support/designs.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -85,18 +87,6 @@ double load_average() {
 
 const char* verdict(bool ok) { return ok ? "met" : "MISSED"; }
 
-/// Strong linear relief on both gears (Harris): tip relief `mag_um` from the single/double-contact
-/// boundary to the tip, root relief half of it from the other boundary down to the start of active profile.
-ReliefDesign strong_relief(const PairGeometry& g, double mag_um) {
-    ReliefDesign d;
-    d.shape = ReliefShape::linear;
-    const double xiB1 = g.B / g.pinion.rb, xiD1 = g.D / g.pinion.rb;
-    const double xiB2 = (g.T1T2 - g.D) / g.gear.rb, xiD2 = (g.T1T2 - g.B) / g.gear.rb;
-    d.pinion = {std::max(xiD1, g.roll1.pitch), mag_um, std::min(xiB1, g.roll1.pitch), 0.5 * mag_um};
-    d.gear = {std::max(xiD2, g.roll2.pitch), mag_um, std::min(xiB2, g.roll2.pitch), 0.5 * mag_um};
-    validate_relief(d, g, "bench");
-    return d;
-}
 
 // ---- (a) FE stages of one gear, as in compute_flank_compliance (src/fem/flank_compliance.cpp) --------
 struct StageTimes {
@@ -230,7 +220,7 @@ int main(int argc, char** argv) {
                 "%d flank samples, depth %.2f mm; %d positions\n",
                 std::thread::hardware_concurrency(), base.mesh.teeth, base.mesh.refinement, base.compliance.samples,
                 base.compliance.reference_depth_mm, base.contact.positions);
-    const ReliefDesign none = c.relief, strong = strong_relief(g, 25.0);
+    const ReliefDesign none = c.relief, strong = test::strong_relief(g, 25.0);
 
     // ---- (a) ------------------------------------------------------------------------------------
     if (want('a')) {
