@@ -16,6 +16,11 @@ endif()
 option(GEAROPT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(GEAROPT_BUILD_BENCHMARKS "Build the benchmarks (always Release flags)" ON)
 option(GEAROPT_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+# Unity build: the sources of a target are compiled in a few batches, so the heavy headers (Eigen,
+# toml++, nlohmann-json, CLI11, Catch2) are parsed a few times instead of once per file. It roughly
+# halves a clean build on 2 cores; turn it off to compile file by file (e.g. while editing one file).
+option(GEAROPT_UNITY_BUILD "Compile each target in a few unity batches" ON)
+set(CMAKE_UNITY_BUILD ${GEAROPT_UNITY_BUILD})
 
 # ---- dependencies: Debian 12 packages only (scripts/install-deps.sh) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -44,6 +49,7 @@ file(GLOB_RECURSE GEAROPT_LIB_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/reliability/*.cpp ${PROJECT_SOURCE_DIR}/src/dynamics/*.cpp
      ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${PROJECT_SOURCE_DIR}/src/common/*.cpp)
 add_library(gearopt_lib STATIC ${GEAROPT_LIB_SOURCES})
+set_target_properties(gearopt_lib PROPERTIES UNITY_BUILD_BATCH_SIZE 14)  # ~4 batches: both cores busy
 target_include_directories(gearopt_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                            PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(gearopt_lib
@@ -60,29 +66,32 @@ file(GLOB GEAROPT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/app/*.
 add_executable(gearopt ${GEAROPT_APP_SOURCES})
 target_link_libraries(gearopt PRIVATE gearopt_lib CLI11::CLI11 gearopt_warnings)
 
-# ---- tests: one Catch2 executable per stage; Catch2 tags become CTest labels ----
+# ---- tests: one Catch2 executable for every stage; Catch2 tags become CTest labels ----
 if(GEAROPT_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2.13 REQUIRED)
   set(CMAKE_WARN_DEPRECATED OFF)  # ParseAndAddCatchTests is deprecated, but it is the one that sets labels
   include(ParseAndAddCatchTests)
-  set(PARSE_CATCH_TESTS_ADD_TARGET_IN_TEST_NAME ON)
-  set(PARSE_CATCH_TESTS_ADD_TO_CONFIGURE_DEPENDS ON)
-  add_library(gearopt_catch_main OBJECT tests/catch_main.cpp)
-  target_link_libraries(gearopt_catch_main PUBLIC Catch2::Catch2)
+  set(PARSE_CATCH_TESTS_ADD_TO_CONFIGURE_DEPENDS ON)  # re-read the test names when a test file changes
+  # One batch per stage folder: the files of a stage share their using-declarations, other stages' do not
+  # leak into them.
+  set(GEAROPT_TEST_SOURCES "")
   foreach(stage geometry fem contact optimize reliability dynamics io app)
     file(GLOB stage_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${stage}/*.cpp)
-    if(stage_tests)
-      add_executable(test_${stage} ${stage_tests} $<TARGET_OBJECTS:gearopt_catch_main>)
-      target_link_libraries(test_${stage} PRIVATE gearopt_lib Catch2::Catch2 gearopt_warnings)
-      target_include_directories(test_${stage} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-      target_compile_definitions(test_${stage} PRIVATE
-        GEAROPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GEAROPT_BINARY_DIR="${PROJECT_BINARY_DIR}"
-        GEAROPT_BINARY="$<TARGET_FILE:gearopt>")
-      add_dependencies(test_${stage} gearopt)
-      ParseAndAddCatchTests(test_${stage})
-    endif()
+    set_source_files_properties(${stage_tests} PROPERTIES UNITY_GROUP ${stage})
+    list(APPEND GEAROPT_TEST_SOURCES ${stage_tests})
   endforeach()
+  add_executable(gearopt_tests tests/catch_main.cpp ${GEAROPT_TEST_SOURCES})
+  # CATCH_CONFIG_MAIN must precede the first include of catch.hpp, so the main stays out of the batches.
+  set_source_files_properties(tests/catch_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  set_target_properties(gearopt_tests PROPERTIES UNITY_BUILD_MODE GROUP)
+  target_link_libraries(gearopt_tests PRIVATE gearopt_lib Catch2::Catch2 gearopt_warnings)
+  target_include_directories(gearopt_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(gearopt_tests PRIVATE
+    GEAROPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GEAROPT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    GEAROPT_BINARY="$<TARGET_FILE:gearopt>")
+  add_dependencies(gearopt_tests gearopt)
+  ParseAndAddCatchTests(gearopt_tests)
 endif()
 
 # ---- benchmarks: built with Release optimisation, never run by CI ----

@@ -8,6 +8,7 @@
 //   h'(s) = 1/((sqrt(1+s²) + s)² sqrt(1+s²)),
 // again free of cancellation; sqrt(1+s²) is kept finite for the huge s of a vanishing load.
 #include <gearopt/contact/hertz.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 
@@ -19,7 +20,6 @@ namespace gearopt::contact {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Bracket terms of one body at s = d/a: value and the P-derivative bracket (both dimensionless).
 struct Bracket {

@@ -1,5 +1,6 @@
 // Loaded tooth contact analysis over a mesh cycle (see the header).
 #include <gearopt/contact/ltca.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/geometry/profile.hpp>
@@ -18,7 +19,6 @@
 namespace gearopt::contact {
 
 namespace {
-constexpr double pi = std::numbers::pi;
 
 /// Clockwise rotation by ψ (tooth frame → global for the pinion).
 Eigen::Vector2d rot_cw(const Eigen::Vector2d& v, double psi) {

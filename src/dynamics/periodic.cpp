@@ -12,7 +12,6 @@
 namespace gearopt::dyn {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Right-hand side of eqs. 10–11, optionally with the variational equations (Dim = 6:
 // y = (x̄, x̄', Φ00, Φ10, Φ01, Φ11)). In the exact model the regime is fixed for a whole step (the

@@ -15,7 +15,9 @@
 
 namespace gearopt::fem {
 
-namespace {
+// A named namespace, not an anonymous one: CholmodFactor::Impl holds a Common, and in a unity build an
+// anonymous type in a member would trip -Wsubobject-linkage.
+namespace cholmod_detail {
 
 // A cholmod_common started on construction and finished on destruction.
 struct Common {
@@ -113,7 +115,8 @@ std::vector<int> compressed_nested_dissection(const cholmod_sparse& a, cholmod_c
     return order;
 }
 
-}  // namespace
+}  // namespace cholmod_detail
+using namespace cholmod_detail;
 
 struct CholmodFactor::Impl {
     Common common;

@@ -1,5 +1,6 @@
 // Flank compliance of a gear body by FE (see the header).
 #include <gearopt/fem/flank_compliance.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/fem/assembly.hpp>
@@ -22,7 +23,6 @@
 namespace gearopt::fem {
 
 namespace {
-constexpr double pi = std::numbers::pi;
 constexpr const char* kCacheMagic = "gearopt-compliance-v1";
 
 /// Catmull–Rom weights on a uniform grid 0..n−1 at coordinate t (clamped); ghost points beyond the
@@ -337,7 +337,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         const TractionField hertz = [&](const Eigen::Vector2d& x, const Eigen::Vector2d&) -> Eigen::Vector2d {
             const double sx = (x - p).dot(tan) / a;
             if (std::abs(sx) >= 1) return Eigen::Vector2d::Zero();
-            return -(2.0 / (pi * a)) * std::sqrt(1 - sx * sx) * nrm;
+            return -(2.0 / (kPi * a)) * std::sqrt(1 - sx * sx) * nrm;
         };
         Eigen::VectorXd f = traction_load(mesh, near, hertz, 12);
         // Normalise to a unit resultant along the inward normal (the pressure is cut at the tip corner).

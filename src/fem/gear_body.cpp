@@ -1,5 +1,6 @@
 // Mapped Q9 mesh of a gear body (see the header for the block layout and the boundary condition).
 #include <gearopt/fem/gear_body.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/fem/mesher.hpp>
@@ -11,7 +12,6 @@
 namespace gearopt::fem {
 
 namespace {
-constexpr double pi = std::numbers::pi;
 
 /// Point at radius R and polar angle ψ measured clockwise from +y.
 Eigen::Vector2d polar(double R, double psi) { return {R * std::sin(psi), R * std::cos(psi)}; }
@@ -61,7 +61,7 @@ GearMeshSettings GearMeshSettings::refined() const {
 }
 
 Eigen::Vector2d to_tooth(const Eigen::Vector2d& v, int k, int z) {
-    const double b = k * 2.0 * pi / z;
+    const double b = k * 2.0 * kPi / z;
     return {v.x() * std::cos(b) + v.y() * std::sin(b), -v.x() * std::sin(b) + v.y() * std::cos(b)};
 }
 
@@ -71,10 +71,10 @@ GearBody build_gear_body(const GearGeometry& g, const GearMeshSettings& in) {
     in.validate("fem settings of the " + g.name, g.z);
     GearMeshSettings s = in.refined();
     if (s.teeth == 0 || s.teeth >= g.z) s.teeth = g.z;  // the whole gear
-    const double half_pitch = pi / g.z;
+    const double half_pitch = kPi / g.z;
 
     // Key points of the right half of tooth 0.
-    const double gamma_F = 0.5 * (g.gamma_form + pi / 2);
+    const double gamma_F = 0.5 * (g.gamma_form + kPi / 2);
     const Eigen::Vector2d F = g.fillet_point(gamma_F);
     const double psi_F = polar_angle(F);
     const double R_c = g.rf - 0.3 * g.m;
@@ -82,7 +82,7 @@ GearBody build_gear_body(const GearGeometry& g, const GearMeshSettings& in) {
         throw input_error("fem settings of the " + g.name, "inner_diameter_mm", 2 * g.r_inner,
                           "the rule: the rim below the root is too thin to mesh (bore radius must stay below r_f − 0.5 m)");
     const Eigen::Vector2d G = polar(R_c, psi_F);
-    const Eigen::Vector2d fillet_end = g.fillet_point(pi / 2);
+    const Eigen::Vector2d fillet_end = g.fillet_point(kPi / 2);
     const double psi_end = std::min(polar_angle(fillet_end), half_pitch);
     const double land = (half_pitch - psi_end) * g.rf;
     const int n_land = land > 0.02 * g.m ? 1 : 0;
@@ -102,14 +102,14 @@ GearBody build_gear_body(const GearGeometry& g, const GearMeshSettings& in) {
     const Eigen::Vector2d tip_corner = g.involute_point(g.ra);
     const double psi_tip = polar_angle(tip_corner);
     const double beta = s.flank_grading;
-    const Grading across = [beta](double u) { return u - beta * std::sin(2 * pi * u) / (2 * pi); };
+    const Grading across = [beta](double u) { return u - beta * std::sin(2 * kPi * u) / (2 * kPi); };
 
     std::vector<Mesh> blocks;
     blocks.push_back(mesh_block({polar_arc(R_c, -psi_F, psi_F), right_side, polar_arc(g.ra, -psi_tip, psi_tip),
                                  left_side, s.across, ny, across, {}}));
     // Right foot: bottom arc G→S0, right S0→S1, top F→lower fillet→root land→S1, left G→F.
     const Eigen::Vector2d S0 = polar(R_c, half_pitch), S1 = polar(g.rf, half_pitch);
-    const Curve lower_fillet = [&g, gamma_F](double u) { return g.fillet_point(gamma_F + (pi / 2 - gamma_F) * u); };
+    const Curve lower_fillet = [&g, gamma_F](double u) { return g.fillet_point(gamma_F + (kPi / 2 - gamma_F) * u); };
     const int n_top = s.root + n_land;
     const Curve foot_top = n_land ? piecewise({lower_fillet, polar_arc(g.rf, psi_end, half_pitch)},
                                               {0.0, double(s.root) / n_top, 1.0})

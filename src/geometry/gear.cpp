@@ -1,5 +1,6 @@
 // Rack-generated spur gear geometry (see include/gearopt/geometry/gear.hpp and reference.md §1).
 #include <gearopt/geometry/gear.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 
@@ -10,7 +11,6 @@
 namespace gearopt {
 
 namespace {
-constexpr double pi = std::numbers::pi;
 
 std::string fmt(double v, int prec = 6) {
     std::ostringstream s;
@@ -45,13 +45,13 @@ double inverse_involute(double v) {
         const double step = f / d;
         t -= step;
         if (t <= 0) t = 1e-6;
-        if (t >= pi / 2) t = pi / 2 - 1e-9;
+        if (t >= kPi / 2) t = kPi / 2 - 1e-9;
         if (std::abs(step) < 1e-15) return t;
     }
     throw NumericalError("inverse_involute: no convergence for " + fmt(v, 12));
 }
 
-double GearGeometry::angular_pitch() const { return 2.0 * pi / z; }
+double GearGeometry::angular_pitch() const { return 2.0 * kPi / z; }
 
 double GearGeometry::involute_half_angle(double R) const {
     const double aR = std::acos(std::min(1.0, rb / R));
@@ -71,7 +71,7 @@ Eigen::Vector2d GearGeometry::fillet_point(double gamma) const {
     // Envelope of the hob tip round (centre at depth a1 below the pitch line, b1 from the tooth
     // centre line); γ is the angle of the common normal with the rack pitch line.
     const double a1 = h_a0 - x * m - rho;
-    const double b1 = pi * m / 4.0 + h_a0 * std::tan(alpha) + rho * (1.0 - std::sin(alpha)) / std::cos(alpha);
+    const double b1 = kPi * m / 4.0 + h_a0 * std::tan(alpha) + rho * (1.0 - std::sin(alpha)) / std::cos(alpha);
     const double phi = (a1 / std::tan(gamma) + b1) / r;
     const double q = a1 / std::sin(gamma) + rho;
     return {r * std::sin(phi) - q * std::cos(gamma - phi), r * std::cos(phi) - q * std::sin(gamma - phi)};
@@ -82,7 +82,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     g.name = in.name;
     g.z = in.teeth;
     g.m = in.module_mm;
-    g.alpha = in.pressure_angle_deg * pi / 180.0;
+    g.alpha = in.pressure_angle_deg * kPi / 180.0;
     g.x = in.profile_shift_mm / in.module_mm;
     g.r = g.m * g.z / 2.0;
     g.rb = g.r * std::cos(g.alpha);
@@ -91,7 +91,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     g.rho = in.hob_tip_radius_mm;
     g.rf = g.r - g.h_a0 + g.x * g.m;
     g.r_inner = in.inner_diameter_mm / 2.0;
-    g.s = g.m * (pi / 2.0 + 2.0 * g.x * std::tan(g.alpha));
+    g.s = g.m * (kPi / 2.0 + 2.0 * g.x * std::tan(g.alpha));
     g.face_width = in.face_width_mm;
     g.E = in.youngs_modulus_MPa;
     g.nu = in.poisson_ratio;
@@ -104,8 +104,8 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     check_stated(w, in.name + " reference radius [mm]", in.stated_pitch_radius_mm, g.r, 1e-3);
 
     // The two tip rounds of one hob tooth must not overlap: b1 <= half the pitch.
-    const double b1 = pi * g.m / 4.0 + g.h_a0 * std::tan(g.alpha) + g.rho * (1.0 - std::sin(g.alpha)) / std::cos(g.alpha);
-    if (b1 > pi * g.m / 2.0 + 1e-9)
+    const double b1 = kPi * g.m / 4.0 + g.h_a0 * std::tan(g.alpha) + g.rho * (1.0 - std::sin(g.alpha)) / std::cos(g.alpha);
+    if (b1 > kPi * g.m / 2.0 + 1e-9)
         throw input_error(at, "hob_tip_radius_mm", g.rho,
                           "the rule: the hob tip rounds overlap (tool tip too narrow for this radius and addendum)");
     if (g.rf <= g.r_inner)
@@ -135,7 +135,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
         double best_R = g.rb, best_gamma = g.alpha;
         double g0 = g.alpha + 1e-9, f0 = gap(g0);
         for (int i = 1; i <= n; ++i) {
-            const double g1 = g.alpha + (pi / 2 - g.alpha) * i / n - 1e-12;
+            const double g1 = g.alpha + (kPi / 2 - g.alpha) * i / n - 1e-12;
             const double f1 = gap(g1);
             if ((f0 < 0) != (f1 < 0) && f0 != -1.0 && f1 != -1.0) {
                 double lo = g0, hi = g1, flo = f0;
@@ -153,7 +153,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
         g.r_form = best_R;
         g.gamma_form = best_gamma;
         warn(w, in.name + " is undercut: the hob tip cuts into the involute below r = " + fmt(g.r_form, 4) +
-                    " mm (roll angle " + fmt(g.roll_angle(g.r_form) * 180 / pi, 3) + " deg)");
+                    " mm (roll angle " + fmt(g.roll_angle(g.r_form) * 180 / kPi, 3) + " deg)");
     }
     if (g.r_form >= g.ra)
         throw input_error(at, "outer_diameter_mm", in.outer_diameter_mm,
@@ -180,7 +180,7 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
     if (std::abs(g1.m - g2.m) > 1e-12)
         throw input_error(where, "gear.module_mm", g2.m, "the rule: both gears must have the same module (" + fmt(g1.m) + ")");
     if (std::abs(g1.alpha - g2.alpha) > 1e-12)
-        throw input_error(where, "gear.pressure_angle_deg", g2.alpha * 180 / pi,
+        throw input_error(where, "gear.pressure_angle_deg", g2.alpha * 180 / kPi,
                           "the rule: both gears must have the same pressure angle");
 
     p.a_w = in.centre_distance_mm;
@@ -190,12 +190,12 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
         throw input_error(where, "pair.centre_distance_mm", p.a_w,
                           "the rule: must exceed the base-circle distance r_b1 + r_b2 = " + fmt(g1.rb + g2.rb, 4) + " mm");
     p.alpha_w = std::acos(cos_aw);
-    p.p_b = pi * g1.m * std::cos(g1.alpha);
+    p.p_b = kPi * g1.m * std::cos(g1.alpha);
     p.r_w1 = g1.rb / cos_aw;
     p.r_w2 = g2.rb / cos_aw;
 
     // Backlash from the tooth thicknesses on the operating pitch circles.
-    const double p_w = 2.0 * pi * p.r_w1 / g1.z;
+    const double p_w = 2.0 * kPi * p.r_w1 / g1.z;
     const double s_w1 = g1.thickness_at(p.r_w1), s_w2 = g2.thickness_at(p.r_w2);
     p.backlash_circumferential = p_w - s_w1 - s_w2;
     p.backlash_loa = p.backlash_circumferential * cos_aw;

@@ -1,5 +1,6 @@
 // Case configuration reader (see the header).
 #include <gearopt/io/config.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 
@@ -13,7 +14,6 @@
 namespace gearopt::io {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 auto positive = [](double v) { return v > 0; };
 auto non_negative = [](double v) { return v >= 0; };
@@ -68,9 +68,9 @@ GearInput read_gear(TableReader t, const std::string& name) {
 
 FlankRelief read_flank(TableReader t) {
     FlankRelief f;
-    f.tip_start_roll = t.number("tip_start_roll_deg", non_negative, "tip_start_roll_deg >= 0") * kDeg;
+    f.tip_start_roll = t.number("tip_start_roll_deg", non_negative, "tip_start_roll_deg >= 0") * kRadPerDeg;
     f.tip_mag_um = t.number("tip_mag_um", non_negative, "tip_mag_um >= 0 (a negative relief is excess material)");
-    f.root_start_roll = t.number("root_start_roll_deg", non_negative, "root_start_roll_deg >= 0") * kDeg;
+    f.root_start_roll = t.number("root_start_roll_deg", non_negative, "root_start_roll_deg >= 0") * kRadPerDeg;
     f.root_mag_um = t.number("root_mag_um", non_negative, "root_mag_um >= 0 (a negative relief is excess material)");
     // root_end_roll_deg is derived (start of active profile); accepted when it matches, for result files.
     t.optional_number("root_end_roll_deg");
@@ -175,9 +175,9 @@ ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geome
             const std::string gear = k == 0 ? "pinion" : "gear";
             if (!r.contains(gear)) throw InputError(path + ": relief." + gear + " is missing");
             FlankRelief& f = k == 0 ? d.pinion : d.gear;
-            f.tip_start_roll = num(r[gear], gear, "tip_start_roll_deg") * kDeg;
+            f.tip_start_roll = num(r[gear], gear, "tip_start_roll_deg") * kRadPerDeg;
             f.tip_mag_um = num(r[gear], gear, "tip_mag_um");
-            f.root_start_roll = num(r[gear], gear, "root_start_roll_deg") * kDeg;
+            f.root_start_roll = num(r[gear], gear, "root_start_roll_deg") * kRadPerDeg;
             f.root_mag_um = num(r[gear], gear, "root_mag_um");
         }
     } else {

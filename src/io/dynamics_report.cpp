@@ -1,5 +1,6 @@
 // [dynamics] settings, model data and outputs of the dynamic check (see the header).
 #include <gearopt/io/dynamics_report.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/io/output.hpp>
@@ -15,7 +16,6 @@ namespace gearopt::io {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 std::string fmt(const char* format, double v) {
     char buf[64];

@@ -1,5 +1,6 @@
 // geometry.json and the calculation sheet (see the header).
 #include <gearopt/io/report.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@
 namespace gearopt::io {
 
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 nlohmann::json gear_json(const GearGeometry& g, const RollAngles& ra, double r_sap, double r_w, bool interference) {
     return {{"teeth", g.z},
@@ -31,7 +31,7 @@ nlohmann::json gear_json(const GearGeometry& g, const RollAngles& ra, double r_s
             {"tip_thickness_mm", g.tip_thickness},
             {"undercut", g.undercut},
             {"fillet_interference", interference},
-            {"roll_angle_deg", {{"sap", ra.sap * kDeg}, {"pitch", ra.pitch * kDeg}, {"tip", ra.tip * kDeg}}},
+            {"roll_angle_deg", {{"sap", ra.sap * kDegPerRad}, {"pitch", ra.pitch * kDegPerRad}, {"tip", ra.tip * kDegPerRad}}},
             {"roll_angle_rad", {{"sap", ra.sap}, {"pitch", ra.pitch}, {"tip", ra.tip}}}};
 }
 
@@ -49,7 +49,7 @@ std::string line1(const char* label, double a, const char* unit, int prec = 4) {
 
 nlohmann::json geometry_json(const PairGeometry& g) {
     return {{"contact_ratio", g.contact_ratio},
-            {"operating_pressure_angle_deg", g.alpha_w * kDeg},
+            {"operating_pressure_angle_deg", g.alpha_w * kDegPerRad},
             {"centre_distance_mm", g.a_w},
             {"backlash_circumferential_mm", g.backlash_circumferential},
             {"backlash_line_of_action_mm", g.backlash_loa},
@@ -66,12 +66,12 @@ nlohmann::json geometry_json(const PairGeometry& g) {
 
 nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g) {
     auto flank = [&](const FlankRelief& f, const RollAngles& ra) {
-        return nlohmann::json{{"tip_start_roll_deg", f.tip_start_roll * kDeg},
+        return nlohmann::json{{"tip_start_roll_deg", f.tip_start_roll * kDegPerRad},
                               {"tip_mag_um", f.tip_mag_um},
-                              {"root_start_roll_deg", f.root_start_roll * kDeg},
+                              {"root_start_roll_deg", f.root_start_roll * kDegPerRad},
                               {"root_mag_um", f.root_mag_um},
-                              {"root_end_roll_deg", ra.sap * kDeg},
-                              {"tip_roll_deg", ra.tip * kDeg}};
+                              {"root_end_roll_deg", ra.sap * kDegPerRad},
+                              {"tip_roll_deg", ra.tip * kDegPerRad}};
     };
     return {{"type", to_string(d.shape)}, {"pinion", flank(d.pinion, g.roll1)}, {"gear", flank(d.gear, g.roll2)}};
 }
@@ -96,15 +96,15 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
     s << line("thickness on reference circle", p.s, w.s, "mm");
     s << line("thickness on operating pitch circle", p.thickness_at(g.r_w1), w.thickness_at(g.r_w2), "mm");
     s << line("tip thickness s_a", p.tip_thickness, w.tip_thickness, "mm");
-    s << line("roll angle at SAP", g.roll1.sap * kDeg, g.roll2.sap * kDeg, "deg");
-    s << line("roll angle at operating pitch point", g.roll1.pitch * kDeg, g.roll2.pitch * kDeg, "deg");
-    s << line("roll angle at tip", g.roll1.tip * kDeg, g.roll2.tip * kDeg, "deg");
+    s << line("roll angle at SAP", g.roll1.sap * kDegPerRad, g.roll2.sap * kDegPerRad, "deg");
+    s << line("roll angle at operating pitch point", g.roll1.pitch * kDegPerRad, g.roll2.pitch * kDegPerRad, "deg");
+    s << line("roll angle at tip", g.roll1.tip * kDegPerRad, g.roll2.tip * kDegPerRad, "deg");
     s << "  undercut / fillet interference        " << (p.undercut ? "   undercut" : "         no") << " / "
       << (g.fillet_interference1 ? "yes" : "no") << "   " << (w.undercut ? "undercut" : "no") << " / "
       << (g.fillet_interference2 ? "yes" : "no") << "\n\n";
     s << "  pair\n";
     s << line1("centre distance a_w", g.a_w, "mm");
-    s << line1("operating pressure angle alpha_w", g.alpha_w * kDeg, "deg", 5);
+    s << line1("operating pressure angle alpha_w", g.alpha_w * kDegPerRad, "deg", 5);
     s << line1("base pitch p_b", g.p_b, "mm");
     s << line1("contact ratio eps_alpha", g.contact_ratio, "", 5);
     s << line1("backlash, circumferential", g.backlash_circumferential, "mm");
@@ -117,11 +117,11 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
     s << line1("path AD", g.D - g.A, "mm");
     s << line1("path AE (length of contact)", g.E - g.A, "mm");
     s << "\n  relief (" << to_string(d.shape) << ")                         pinion         gear\n";
-    s << line("tip start roll angle", d.pinion.tip_start_roll * kDeg, d.gear.tip_start_roll * kDeg, "deg");
+    s << line("tip start roll angle", d.pinion.tip_start_roll * kDegPerRad, d.gear.tip_start_roll * kDegPerRad, "deg");
     s << line("tip magnitude", d.pinion.tip_mag_um, d.gear.tip_mag_um, "um", 2);
-    s << line("root start roll angle", d.pinion.root_start_roll * kDeg, d.gear.root_start_roll * kDeg, "deg");
+    s << line("root start roll angle", d.pinion.root_start_roll * kDegPerRad, d.gear.root_start_roll * kDegPerRad, "deg");
     s << line("root magnitude", d.pinion.root_mag_um, d.gear.root_mag_um, "um", 2);
-    s << line("root end roll angle (SAP)", g.roll1.sap * kDeg, g.roll2.sap * kDeg, "deg");
+    s << line("root end roll angle (SAP)", g.roll1.sap * kDegPerRad, g.roll2.sap * kDegPerRad, "deg");
     if (!g.warnings.empty()) {
         s << "\n  warnings:\n";
         for (const auto& w2 : g.warnings) s << "  - " << w2 << "\n";
@@ -146,7 +146,7 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
     for (int i = 0; i < e.ste_mm.size(); ++i) ste_um.push_back(1e3 * e.ste_mm[i]);
     nlohmann::json points = nlohmann::json::array();
     for (const auto& p : e.curve_points)
-        points.push_back({{"pinion_roll_deg", p.L0 / g.pinion.rb * kDeg}, {"ste_um", 1e3 * p.ste_mm}, {"kind", to_string(p.kind)}});
+        points.push_back({{"pinion_roll_deg", p.L0 / g.pinion.rb * kDegPerRad}, {"ste_um", 1e3 * p.ste_mm}, {"kind", to_string(p.kind)}});
     const auto& c1 = model.pinion_compliance();
     return {{"geometry", geometry_json(g)},
             {"relief", relief_json(relief, g)},
@@ -157,9 +157,9 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
               {"peak_to_peak_of", s.extrema_located ? "curve" : "samples"},
               {"sampled_peak_to_peak_um", s.sampled_peak_to_peak_um},
               {"max_um", 1e3 * e.ste_max_mm},
-              {"max_pinion_roll_deg", e.max_L0 / g.pinion.rb * kDeg},
+              {"max_pinion_roll_deg", e.max_L0 / g.pinion.rb * kDegPerRad},
               {"min_um", 1e3 * e.ste_min_mm},
-              {"min_pinion_roll_deg", e.min_L0 / g.pinion.rb * kDeg},
+              {"min_pinion_roll_deg", e.min_L0 / g.pinion.rb * kDegPerRad},
               {"mean_um", s.mean_um},
               {"harmonics_um", harm},
               {"harmonic_phases_rad", phases},
@@ -209,7 +209,7 @@ std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluatio
     for (int n = lo; n <= hi; ++n) t.header.push_back("load_pair_" + std::to_string(n) + "_N");
     t.header.push_back("mesh_stiffness_N_per_um");
     for (size_t i = 0; i < e.positions.size(); ++i) {
-        std::vector<std::string> row{std::to_string(i), num(model.pinion_roll(static_cast<int>(i)) * kDeg),
+        std::vector<std::string> row{std::to_string(i), num(model.pinion_roll(static_cast<int>(i)) * kDegPerRad),
                                      num(e.positions[i].ste_um)};
         std::vector<double> loads(hi - lo + 1, 0.0);
         const auto& cands = model.positions()[i].candidates;
@@ -225,7 +225,7 @@ std::string ste_curve_points_csv(const contact::MeshModel& model, const contact:
     CsvTable t;
     t.header = {"pinion_roll_deg", "ste_um", "kind"};
     for (const auto& p : e.curve_points)
-        t.add({num(p.L0 / model.geometry().pinion.rb * kDeg), num(1e3 * p.ste_mm), contact::to_string(p.kind)});
+        t.add({num(p.L0 / model.geometry().pinion.rb * kDegPerRad), num(1e3 * p.ste_mm), contact::to_string(p.kind)});
     return t.str();
 }
 
@@ -241,7 +241,7 @@ SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation
         return a.L0 != b.L0 ? a.L0 < b.L0 : a.order < b.order;
     });
     SteCurve c;
-    for (const Point& p : pts) c.roll_deg.push_back(p.L0 / model.geometry().pinion.rb * kDeg), c.ste_um.push_back(1e3 * p.ste_mm);
+    for (const Point& p : pts) c.roll_deg.push_back(p.L0 / model.geometry().pinion.rb * kDegPerRad), c.ste_um.push_back(1e3 * p.ste_mm);
     return c;
 }
 

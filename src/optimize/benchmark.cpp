@@ -27,7 +27,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double percentile(const std::vector<double>& sorted, double p) {
     const double h = p * static_cast<double>(sorted.size() - 1);

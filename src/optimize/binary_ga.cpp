@@ -12,7 +12,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr unsigned kMaxBits = 52;  // grid points exactly representable, k fits in uint64
 
 std::vector<unsigned> broadcast_bits(const std::vector<unsigned>& bits, std::size_t d) {

@@ -1,5 +1,6 @@
 // The 8-parameter relief design problem (see the header).
 #include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 
@@ -9,8 +10,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }  // namespace
 
 std::string to_string(GearObjective o) { return o == GearObjective::peak_to_peak ? "peak_to_peak" : "harmonics"; }
@@ -27,9 +26,9 @@ GearReliefProblem::GearReliefProblem(std::shared_ptr<const contact::MeshModel> m
                           "the rule: the harmonic objective needs at least 15 positions (7 harmonics)");
     const PairGeometry& g = model_->geometry();
     for (const RollAngles* ra : {&g.roll1, &g.roll2}) {
-        bounds_.lower.insert(bounds_.lower.end(), {ra->pitch * kRadToDeg, 0.0, ra->sap * kRadToDeg, 0.0});
+        bounds_.lower.insert(bounds_.lower.end(), {ra->pitch * kDegPerRad, 0.0, ra->sap * kDegPerRad, 0.0});
         bounds_.upper.insert(bounds_.upper.end(),
-                             {ra->tip * kRadToDeg, max_magnitude_um, ra->pitch * kRadToDeg, max_magnitude_um});
+                             {ra->tip * kDegPerRad, max_magnitude_um, ra->pitch * kDegPerRad, max_magnitude_um});
     }
 }
 
@@ -55,15 +54,15 @@ ReliefDesign GearReliefProblem::design(std::span<const double> x) const {
     ReliefDesign d;
     d.shape = shape_;
     // The same degree-to-radian product as the config reader, so a result file reproduces exactly.
-    d.pinion = {x[0] * kDegToRad, x[1], x[2] * kDegToRad, x[3]};
-    d.gear = {x[4] * kDegToRad, x[5], x[6] * kDegToRad, x[7]};
+    d.pinion = {x[0] * kRadPerDeg, x[1], x[2] * kRadPerDeg, x[3]};
+    d.gear = {x[4] * kRadPerDeg, x[5], x[6] * kRadPerDeg, x[7]};
     return d;
 }
 
 std::vector<double> GearReliefProblem::parameters(const ReliefDesign& d) const {
-    return {d.pinion.tip_start_roll * kRadToDeg, d.pinion.tip_mag_um, d.pinion.root_start_roll * kRadToDeg,
-            d.pinion.root_mag_um, d.gear.tip_start_roll * kRadToDeg, d.gear.tip_mag_um,
-            d.gear.root_start_roll * kRadToDeg, d.gear.root_mag_um};
+    return {d.pinion.tip_start_roll * kDegPerRad, d.pinion.tip_mag_um, d.pinion.root_start_roll * kDegPerRad,
+            d.pinion.root_mag_um, d.gear.tip_start_roll * kDegPerRad, d.gear.tip_mag_um,
+            d.gear.root_start_roll * kDegPerRad, d.gear.root_mag_um};
 }
 
 double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {

@@ -12,7 +12,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string stop_text(nlopt::result r) {
     switch (r) {

@@ -13,7 +13,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Failure modes of one exact evaluation collapse into Evaluation::failure(); anything else (a bug,
 // invalid input) is not an expected numerical outcome and propagates.

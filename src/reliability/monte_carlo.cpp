@@ -1,5 +1,6 @@
 // Monte Carlo reliability study (see the header).
 #include <gearopt/reliability/monte_carlo.hpp>
+#include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/optimize/problem.hpp>
@@ -12,7 +13,6 @@
 namespace gearopt::reliability {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::array<double, 8> to_array(const std::vector<double>& v) {
     std::array<double, 8> a{};

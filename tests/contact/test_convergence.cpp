@@ -16,11 +16,11 @@
 #include <string>
 
 using namespace gearopt;
+using test::paper_case;
 using test::model_of;
 using test::strong_relief;
 
 namespace {
-io::Case paper_case() { return io::load_case(test::source_path("configs/paper_case_a.toml")); }
 
 
 

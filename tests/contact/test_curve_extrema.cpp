@@ -17,11 +17,11 @@
 #include <vector>
 
 using namespace gearopt;
+using test::paper_case;
 using test::model_of;
 using test::strong_relief;
 
 namespace {
-io::Case paper_case() { return io::load_case(test::source_path("configs/paper_case_a.toml")); }
 
 std::vector<std::pair<std::string, ReliefDesign>> designs(const io::Case& c) {
     ReliefDesign parabolic = strong_relief(c.geometry, 12.0);

@@ -4,6 +4,7 @@
 
 #include "cases.hpp"
 #include "gearopt/common/error.hpp"
+#include "gearopt/common/units.hpp"
 #include "gearopt/dynamics/gear_model.hpp"
 
 #include <cmath>
@@ -13,7 +14,6 @@ using namespace gearopt;
 using namespace gearopt::dyn;
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 }
 
 TEST_CASE("DFT of 15 samples recovers a 7-harmonic series exactly and interpolates", "[exact]") {

@@ -5,6 +5,7 @@
 
 #include "cases.hpp"
 #include "gearopt/common/error.hpp"
+#include "gearopt/common/units.hpp"
 #include "gearopt/dynamics/periodic.hpp"
 
 #include <cmath>
@@ -15,7 +16,6 @@ using namespace gearopt;
 using namespace gearopt::dyn;
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 IntegrationOptions tight(ContactModel c = ContactModel::smoothed) {
     IntegrationOptions io;

@@ -13,10 +13,10 @@
 #include <numbers>
 
 using namespace gearopt;
+using test::paper_case;
 using Catch::Matchers::Contains;
 
 namespace {
-io::Case paper_case() { return io::load_case(test::source_path("configs/paper_case_a.toml")); }
 io::Case fzg_case() { return io::load_case(test::source_path("configs/fzg_c14.toml")); }
 }  // namespace
 

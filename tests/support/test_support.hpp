@@ -58,6 +58,9 @@ namespace gearopt::test {
 /// FE compliance cache shared by the test processes of one build (CTest runs each case separately).
 inline std::string test_cache_dir() { return std::string(GEAROPT_BINARY_DIR) + "/test-cache"; }
 
+/// The paper's Table 2 pair without relief (configs/paper_case_a.toml).
+inline io::Case paper_case() { return io::load_case(source_path("configs/paper_case_a.toml")); }
+
 /// Evaluator settings of a case with the test cache; `refinement` scales the FE mesh.
 inline contact::EvaluatorSettings test_settings(const io::Case& c, double refinement = 1.0) {
     contact::EvaluatorSettings s = io::read_evaluator_settings(c.config);
