@@ -106,7 +106,7 @@ int run_bench(const BenchOptions& o) {
     const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
     io::OptimizeSettings s = io::read_optimize_settings(c.config);
     print_warnings(c.geometry);
-    io::OutputDir out = io::OutputDir::create(o.out, "bench");
+    io::OutputDir out = open_output(o.out, "bench");
 
     const contact::MeshModelBuild build = build_model("bench", c.geometry, es, ", built once for all runs...");
     const opt::GearReliefProblem base(build.model, s.shape, s.objective, c.config.pair.torque_Nmm, s.max_magnitude_um);
@@ -406,7 +406,7 @@ Command register_bench(CLI::App& app) {
     sub->add_option("--threads", o->threads,
                     "threads for the GA populations' exact evaluations (default 1: every method sequential, so wall "
                     "times compare; 0 = all cores)");
-    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_bench(*o); }};
 }
 

@@ -82,11 +82,11 @@ int run_dynamics(const DynamicsOptions& o) {
     evs.contact.positions = s.samples;
     evs.contact.validate("--samples");
     if (o.no_cache) evs.use_cache = false;
-    const ReliefDesign baseline = o.relief ? io::load_relief_file(*o.relief, c.geometry) : c.relief;
+    const ReliefDesign baseline = o.relief ? io::load_relief_file(*o.relief, c.geometry, o.config) : c.relief;
     std::optional<ReliefDesign> compare;
-    if (o.compare) compare = io::load_relief_file(*o.compare, c.geometry);
+    if (o.compare) compare = io::load_relief_file(*o.compare, c.geometry, o.config);
     print_warnings(c.geometry);
-    io::OutputDir out = io::OutputDir::create(o.out, "dynamics");
+    io::OutputDir out = open_output(o.out, "dynamics");
 
     const auto t0 = std::chrono::steady_clock::now();
     const contact::MeshModelBuild build = build_model("dynamics", c.geometry, evs);
@@ -160,7 +160,7 @@ Command register_dynamics(CLI::App& app) {
                                                  "(default 1e8)");
     sub->add_option("--threads", o->threads, "threads for the sweeps (designs x directions); 0 = all cores (default)");
     sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");
-    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_dynamics(*o); }};
 }
 

@@ -40,10 +40,10 @@ io::Series placed_tooth(const PairGeometry& g, int gi, const std::vector<Profile
 int run_geometry(const GeometryOptions& o) {
     const io::Case c = io::load_case(o.config);
     const PairGeometry& g = c.geometry;
+    io::OutputDir out = open_output(o.out, "geometry");
     print_warnings(g);
     std::cout << io::calculation_sheet(g, c.relief, c.config.title);
 
-    io::OutputDir out = io::OutputDir::create(o.out, "geometry");
     nlohmann::json j = io::geometry_json(g);
     j["config"] = o.config;
     j["relief"] = io::relief_json(c.relief, g);
@@ -90,8 +90,7 @@ Command register_geometry(CLI::App& app) {
     auto o = std::make_shared<GeometryOptions>();
     auto* sub = app.add_subcommand("geometry", "Gear geometry: calculation sheet, geometry.json, tooth profiles, K-chart");
     sub->add_option("config", o->config, "case file (TOML), e.g. configs/paper_case_a.toml")->required();
-    sub->add_option("--out", o->out,
-                    "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_geometry(*o); }};
 }
 

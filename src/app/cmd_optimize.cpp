@@ -71,7 +71,7 @@ int run_optimize(const OptimizeOptions& o) {
     }
     s.surrogate.ga = s.ga;
     print_warnings(c.geometry);
-    io::OutputDir out = io::OutputDir::create(o.out, "optimize");
+    io::OutputDir out = open_output(o.out, "optimize");
 
     const contact::MeshModelBuild build = build_model("optimize", c.geometry, es);
     const double torque = c.config.pair.torque_Nmm;
@@ -230,7 +230,7 @@ Command register_optimize(CLI::App& app) {
     sub->add_flag("--no-polish", o->polish_off, "skip the polish");
     sub->add_option("--seed", o->seed, "random seed of the GA (default: [optimizer] seed, else 1)");
     sub->add_option("--threads", o->threads, "threads for exact evaluations of a population (0 = all cores); results do not depend on it");
-    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_optimize(*o); }};
 }
 

@@ -18,7 +18,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 
@@ -33,41 +32,6 @@ struct ReliabilityOptions {
     long long seed = 1;
     int threads = 0;
 };
-
-nlohmann::json read_json(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path + ": file not found");
-    try {
-        return nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-    }
-}
-
-// Every number of the config's geometry_json must be in the result's "geometry" (relative 1e-6): a
-// result of another pair (teeth, module, shift, radii, centre distance ...) is refused.
-void compare_geometry(const nlohmann::json& expected, const nlohmann::json& got, const std::string& key,
-                      const std::string& result_path, const std::string& config_path) {
-    if (expected.is_object()) {
-        for (const auto& [k, v] : expected.items()) {
-            const std::string sub = key + "." + k;
-            if (!got.is_object() || !got.contains(k)) {
-                if (v.is_number() || v.is_object())
-                    throw input_error(result_path, sub, "(missing)",
-                                      "the rule: the result must record the geometry of the gear pair of " + config_path);
-                continue;
-            }
-            compare_geometry(v, got[k], sub, result_path, config_path);
-        }
-    } else if (expected.is_number()) {
-        const double a = expected.get<double>();
-        const double b = got.is_number() ? got.get<double>() : std::nan("");
-        if (!(std::abs(a - b) <= 1e-6 * std::max({1.0, std::abs(a), std::abs(b)})))
-            throw input_error(result_path, key, got.dump(),
-                              "the rule: the result must come from the gear pair of " + config_path + " (" + key +
-                                  " = " + io::num(a, 10) + " there)");
-    }
-}
 
 std::string pct(double p) {
     char b[32];
@@ -124,7 +88,7 @@ void write_plots(const io::OutputDir& out, const reliability::ReliabilityStudy& 
     for (std::size_t i = 0; i < st.bands.size(); ++i) {
         emp.x.push_back(i - 0.18), emp.y.push_back(100 * st.bands[i].probability_empirical);
         gau.x.push_back(i + 0.18), gau.y.push_back(100 * st.bands[i].probability_gaussian);
-        tics += (i ? ", '" : "'") + st.bands[i].label + "' " + std::to_string(i);
+        tics += (i ? ", " : "") + io::gnuplot_single_quoted(st.bands[i].label) + " " + std::to_string(i);
     }
     io::PlotSpec bp{"Probability of the p-p increase bands (Table 6)", "p-p increase over the nominal [%]", "probability [%]",
                     {emp, gau}, false, false, false,
@@ -135,7 +99,7 @@ void write_plots(const io::OutputDir& out, const reliability::ReliabilityStudy& 
     std::string stics = "set xtics noenhanced rotate by -30 (";
     for (std::size_t i = 0; i < st.sensitivity.size(); ++i) {
         sens.x.push_back(static_cast<double>(i)), sens.y.push_back(st.sensitivity[i].index_um);
-        stics += (i ? ", '" : "'") + st.sensitivity[i].parameter + "' " + std::to_string(i);
+        stics += (i ? ", " : "") + io::gnuplot_single_quoted(st.sensitivity[i].parameter) + " " + std::to_string(i);
     }
     io::PlotSpec sp{"Sensitivity of the p-p to each tolerance (one at a time, +-sigma)", "", "p-p change [um]", {sens},
                     false, false, false, "set style fill solid 0.7\nset boxwidth 0.6\nset yrange [0:*]\n" + stics + ")",
@@ -155,32 +119,23 @@ int run_reliability(const ReliabilityOptions& o) {
     rs.threads = static_cast<unsigned>(o.threads);
     rs.validate(where);
 
-    const nlohmann::json result = read_json(o.result);
+    const nlohmann::json result = io::read_json_file(o.result);
     std::string config = o.config ? *o.config : "";
     if (!o.config) {
-        if (!result.contains("config") || !result["config"].is_string())
+        if (!result.is_object() || !result.contains("config") || !result["config"].is_string())
             throw InputError(o.result + ": config is missing (not a result.json of gearopt optimize?); give --config");
         config = result["config"].get<std::string>();
     }
     const io::Case c = io::load_case(config);
     require_analysable(c.geometry, config);
-    if (!result.contains("geometry"))
-        throw InputError(o.result + ": geometry is missing (expected the result.json of gearopt optimize)");
-    const nlohmann::json expected = io::geometry_json(c.geometry);
-    for (const char* gear : {"pinion", "gear"})  // the identifying numbers first, for the clearest message
-        for (const char* k : {"teeth", "module_mm", "profile_shift_coefficient"})
-            if (expected[gear].contains(k))
-                compare_geometry(expected[gear][k], result["geometry"].value(gear, nlohmann::json::object()).value(k, nlohmann::json()),
-                                 std::string("geometry.") + gear + "." + k, o.result, config);
-    compare_geometry(expected, result["geometry"], "geometry", o.result, config);
-    const ReliefDesign nominal = io::load_relief_file(o.result, c.geometry);
+    const ReliefDesign nominal = io::load_relief_file(o.result, c.geometry, config);  // refuses another pair
     const double torque = result.contains("torque_Nmm") && result["torque_Nmm"].is_number()
                               ? result["torque_Nmm"].get<double>()
                               : c.config.pair.torque_Nmm;
     require(torque >= 0, o.result, "torque_Nmm", torque, "the rule: torque >= 0");
     const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
     print_warnings(c.geometry);
-    io::OutputDir out = io::OutputDir::create(o.out, "reliability");
+    io::OutputDir out = open_output(o.out, "reliability");
 
     const contact::MeshModelBuild build = build_model("reliability", c.geometry, es);
     const opt::GearReliefProblem problem(build.model, nominal.shape, opt::GearObjective::peak_to_peak, torque);
@@ -296,7 +251,7 @@ Command register_reliability(CLI::App& app) {
     sub->add_option("--within", o->within, "fraction of gears within the tolerances, 0 < p < 1 (default 0.9)");
     sub->add_option("--seed", o->seed, "random seed of the errors (default 1)");
     sub->add_option("--threads", o->threads, "threads for the exact evaluations (0 = all cores); results do not depend on it");
-    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_reliability(*o); }};
 }
 

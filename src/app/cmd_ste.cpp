@@ -37,9 +37,9 @@ int run_ste(const SteOptions& o) {
     if (o.no_cache) settings.use_cache = false;
     const double torque = o.torque ? *o.torque : c.config.pair.torque_Nmm;
     require(torque >= 0, "--torque-Nmm", "T", torque, "the rule: torque >= 0");
-    const ReliefDesign relief = o.relief ? io::load_relief_file(*o.relief, c.geometry) : c.relief;
+    const ReliefDesign relief = o.relief ? io::load_relief_file(*o.relief, c.geometry, o.config) : c.relief;
     print_warnings(c.geometry);
-    io::OutputDir out = io::OutputDir::create(o.out, "ste");
+    io::OutputDir out = open_output(o.out, "ste");
 
     const contact::MeshModelBuild build = build_model("ste", c.geometry, settings);
     const contact::MeshModel& model = *build.model;
@@ -122,7 +122,7 @@ Command register_ste(CLI::App& app) {
     sub->add_option("--positions", o->positions, "mesh positions over one base pitch (default: [contact] positions, 64); the samples of the mean, the harmonics and ste.csv");
     sub->add_option("--torque-Nmm", o->torque, "pinion torque instead of the config's [N mm]");
     sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");
-    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_ste(*o); }};
 }
 

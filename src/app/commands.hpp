@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace gearopt::app {
@@ -14,6 +16,17 @@ struct Command {
     std::function<int()> run;
 };
 using CommandList = std::vector<Command>;
+
+/// The --out option every subcommand has (one text, one check: an empty value is a usage error).
+inline void add_out_option(CLI::App* sub, std::optional<std::string>& out) {
+    sub->add_option("--out", out,
+                    "output folder, new or empty (a trailing slash is fine); default: a new folder "
+                    "./gearopt-out/COMMAND-YYYYMMDD-HHMMSS-PID. The run writes into DIR.partial-PID beside it and "
+                    "renames that to DIR when it succeeded: a failed or interrupted run leaves nothing behind")
+        ->type_name("DIR")
+        ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("an empty value names no folder") : std::string(); },
+                               "non-empty"));
+}
 
 Command register_geometry(CLI::App& app);
 Command register_ste(CLI::App& app);

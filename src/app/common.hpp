@@ -1,13 +1,17 @@
-// Steps the subcommands take the same way: print the geometry's warnings, build the mesh model (FE
+// Steps the subcommands take the same way: open the output folder, print the geometry's warnings, build the mesh model (FE
 // compliance of both gears, or its cached copy) with a progress line on stderr, plot a K-chart.
 #pragma once
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
+#include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 
+#include "interrupt.hpp"
+
 #include <iostream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +20,14 @@ namespace gearopt::app {
 
 inline void print_warnings(const PairGeometry& g) {
     for (const auto& w : g.warnings) std::cerr << "gearopt: warning: " << w << "\n";
+}
+
+/// The run's output folder (--out, or a new default one), checked before any computation; its staging
+/// folder is removed if SIGINT, SIGTERM or SIGHUP arrives before the run commits it.
+inline io::OutputDir open_output(const std::optional<std::string>& out, const std::string& command) {
+    io::OutputDir dir = io::OutputDir::create(out, command);
+    remove_on_interrupt(dir.staging_path());
+    return dir;
 }
 
 /// `command`: the subcommand's name in the progress line; `note`: what follows "(FE)" in it.

@@ -128,10 +128,11 @@ struct CholmodFactor::Impl {
 
 CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& a, double min_pivot_ratio)
     : impl_(std::make_unique<Impl>()) {
-    require(a.rows() == a.cols(), "CholmodFactor", "matrix shape",
+    // Contract of the FE assembly (a bug if broken, never the user's input).
+    ensure(a.rows() == a.cols(), "CholmodFactor", "matrix shape",
             std::to_string(a.rows()) + " x " + std::to_string(a.cols()), "a square matrix");
-    require(a.isCompressed(), "CholmodFactor", "matrix storage", "uncompressed", "a compressed matrix");
-    require(min_pivot_ratio >= 0.0 && min_pivot_ratio < 1.0, "CholmodFactor", "min_pivot_ratio", min_pivot_ratio,
+    ensure(a.isCompressed(), "CholmodFactor", "matrix storage", "uncompressed", "a compressed matrix");
+    ensure(min_pivot_ratio >= 0.0 && min_pivot_ratio < 1.0, "CholmodFactor", "min_pivot_ratio", min_pivot_ratio,
             "0 <= ratio < 1");
     impl_->n = static_cast<int>(a.rows());
     if (impl_->n == 0) return;
@@ -199,7 +200,7 @@ double CholmodFactor::pivot_ratio() const { return impl_ ? impl_->pivot_ratio : 
 double CholmodFactor::factor_nonzeros() const { return impl_ ? impl_->factor_nonzeros : 0.0; }
 
 Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& b) const {
-    require(b.rows() == size(), "CholmodFactor::solve", "b.rows()", b.rows(),
+    ensure(b.rows() == size(), "CholmodFactor::solve", "b.rows()", b.rows(),
             "== matrix size " + std::to_string(size()));
     if (size() == 0 || b.cols() == 0) return Eigen::MatrixXd(b.rows(), b.cols());
     Common local;  // per-call workspace: concurrent solves share nothing mutable

@@ -2,11 +2,16 @@
 #include <gearopt/io/config.hpp>
 
 #include <gearopt/common/error.hpp>
+#include <gearopt/io/dynamics_report.hpp>
+#include <gearopt/io/optimize_config.hpp>
+#include <gearopt/io/output.hpp>
+#include <gearopt/io/report.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 
@@ -81,7 +86,7 @@ FlankRelief read_flank(TableReader t) {
 
 const std::vector<std::string>& known_sections() {
     static const std::vector<std::string> s{"case", "pair", "pinion", "gear", "relief", "fem", "contact",
-                                            "optimizer", "surrogate", "polish", "robust", "dynamics", "reliability"};
+                                            "optimizer", "surrogate", "polish", "robust", "dynamics"};
     return s;
 }
 
@@ -106,7 +111,7 @@ Case load_case(const std::string& path) {
         if (std::find(ks.begin(), ks.end(), key) == ks.end())
             throw input_error(path, key, v.is_table() ? "(a table)" : "(a value)",
                               "the rule: unknown section (known: case, pair, pinion, gear, relief, fem, contact, "
-                              "optimizer, surrogate, polish, robust, dynamics, reliability)");
+                              "optimizer, surrogate, polish, robust, dynamics)");
         if (!v.is_table()) throw input_error(path, key, "(a value)", "the rule: must be a table [" + key + "]");
     }
     if (auto t = root.optional_table("case")) {
@@ -130,7 +135,7 @@ Case load_case(const std::string& path) {
     c.config.pair.pinion = read_gear(root.table("pinion"), "pinion");
     c.config.pair.gear = read_gear(root.table("gear"), "gear");
     if (auto t = root.optional_table("relief")) c.config.relief = read_relief(*t);
-    // Stage sections are read (and checked) by the stage that uses them; mark them consumed here.
+    // Stage sections are read by the stage that uses them, and checked below for every command.
     for (const auto& s : known_sections())
         if (root.has(s)) (void)root.optional_table(s);
     root.finish();
@@ -144,42 +149,112 @@ Case load_case(const std::string& path) {
     } else {
         c.relief = no_relief(c.geometry);
     }
+    validate_stage_sections(c.config);
     return c;
 }
 
-ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry) {
+void validate_stage_sections(const CaseConfig& config) {
+    // Every reader checks its keys (unknown, type, range, cross-checks); the values are discarded here.
+    (void)read_evaluator_settings(config);
+    (void)read_optimize_settings(config);
+    (void)read_dynamics_settings(config);
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": file not found (or not a file)");
+    std::ifstream in(path);
+    if (!in) throw InputError(path + ": cannot read the file");
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    }
+}
+
+namespace {
+// Every number of the config's geometry_json must be in the result's "geometry" (relative 1e-6): a
+// result of another pair (teeth, module, shift, radii, centre distance ...) is refused.
+void compare_geometry(const nlohmann::json& expected, const nlohmann::json& got, const std::string& key,
+                      const std::string& result_path, const std::string& config_path) {
+    if (expected.is_object()) {
+        for (const auto& [k, v] : expected.items()) {
+            const std::string sub = key + "." + k;
+            if (!got.is_object() || !got.contains(k)) {
+                if (v.is_number() || v.is_object())
+                    throw input_error(result_path, sub, "(missing)",
+                                      "the rule: the result must record the geometry of the gear pair of " + config_path);
+                continue;
+            }
+            compare_geometry(v, got[k], sub, result_path, config_path);
+        }
+    } else if (expected.is_number()) {
+        const double a = expected.get<double>();
+        const double b = got.is_number() ? got.get<double>() : std::nan("");
+        if (!(std::abs(a - b) <= 1e-6 * std::max({1.0, std::abs(a), std::abs(b)})))
+            throw input_error(result_path, key, got.dump(),
+                              "the rule: the result must come from the gear pair of " + config_path +
+                                  ", but the config has " + num(a, 10));
+    }
+}
+
+/// Refuses a result.json whose recorded geometry is not that of `g` (the pair of `config_path`), naming
+/// the first differing quantity; the identifying numbers are compared first, for the clearest message.
+void check_same_pair(const nlohmann::json& result, const PairGeometry& g, const std::string& result_path,
+                     const std::string& config_path) {
+    if (!result.contains("geometry"))
+        throw InputError(result_path + ": geometry is missing (expected the result.json of gearopt optimize; a "
+                                       "hand-written relief goes into a TOML file with a [relief] table)");
+    const nlohmann::json& got = result["geometry"];
+    if (!got.is_object())
+        throw input_error(result_path, "geometry", got.dump(),
+                          "the rule: must be the object with the gear pair's geometry that gearopt optimize records");
+    const nlohmann::json expected = geometry_json(g);
+    for (const char* gear : {"pinion", "gear"})
+        for (const char* k : {"teeth", "module_mm", "profile_shift_coefficient"})
+            if (expected[gear].contains(k)) {
+                const nlohmann::json none;
+                const nlohmann::json& side = got.contains(gear) ? got[gear] : none;
+                compare_geometry(expected[gear][k], side.is_object() && side.contains(k) ? side[k] : none,
+                                 std::string("geometry.") + gear + "." + k, result_path, config_path);
+            }
+    compare_geometry(expected, got, "geometry", result_path, config_path);
+}
+
+ReliefDesign relief_of_result(const std::string& path, const PairGeometry& geometry, const std::string& config_path) {
+    const nlohmann::json j = read_json_file(path);
+    if (!j.is_object() || !j.contains("relief") || !j["relief"].is_object())
+        throw InputError(path + ": relief is missing (expected the result.json of gearopt optimize)");
+    check_same_pair(j, geometry, path, config_path);
+    const auto& r = j["relief"];
+    auto number = [&](const nlohmann::json& o, const std::string& gear, const char* key) {
+        if (!o.is_object() || !o.contains(key) || !o[key].is_number())
+            throw InputError(path + ": relief." + gear + "." + key + " is missing or not a number");
+        return o[key].get<double>();
+    };
+    const nlohmann::json type = r.contains("type") ? r["type"] : nlohmann::json();
+    if (!type.is_string() || (type != "linear" && type != "parabolic"))
+        throw input_error(path, "relief.type", type.dump(), "the rule: must be \"linear\" or \"parabolic\"");
+    ReliefDesign d;
+    d.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
+    for (int k = 0; k < 2; ++k) {
+        const std::string gear = k == 0 ? "pinion" : "gear";
+        if (!r.contains(gear)) throw InputError(path + ": relief." + gear + " is missing");
+        FlankRelief& f = k == 0 ? d.pinion : d.gear;
+        f.tip_start_roll = number(r[gear], gear, "tip_start_roll_deg") * kDeg;
+        f.tip_mag_um = number(r[gear], gear, "tip_mag_um");
+        f.root_start_roll = number(r[gear], gear, "root_start_roll_deg") * kDeg;
+        f.root_mag_um = number(r[gear], gear, "root_mag_um");
+    }
+    return d;
+}
+}  // namespace
+
+ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry, const std::string& config_path) {
     ReliefDesign d;
     const bool is_json = path.size() >= 5 && path.substr(path.size() - 5) == ".json";
     if (is_json) {
-        std::ifstream in(path);
-        if (!in) throw InputError(path + ": file not found");
-        nlohmann::json j;
-        try {
-            in >> j;
-        } catch (const std::exception& e) {
-            throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-        }
-        if (!j.contains("relief") || !j["relief"].is_object())
-            throw InputError(path + ": relief is missing (expected the result.json of gearopt optimize)");
-        const auto& r = j["relief"];
-        auto num = [&](const nlohmann::json& o, const std::string& gear, const char* key) {
-            if (!o.contains(key) || !o[key].is_number())
-                throw InputError(path + ": relief." + gear + "." + key + " is missing or not a number");
-            return o[key].get<double>();
-        };
-        const std::string type = r.value("type", "");
-        if (type != "linear" && type != "parabolic")
-            throw input_error(path, "relief.type", "\"" + type + "\"", "the rule: must be \"linear\" or \"parabolic\"");
-        d.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
-        for (int k = 0; k < 2; ++k) {
-            const std::string gear = k == 0 ? "pinion" : "gear";
-            if (!r.contains(gear)) throw InputError(path + ": relief." + gear + " is missing");
-            FlankRelief& f = k == 0 ? d.pinion : d.gear;
-            f.tip_start_roll = num(r[gear], gear, "tip_start_roll_deg") * kDeg;
-            f.tip_mag_um = num(r[gear], gear, "tip_mag_um");
-            f.root_start_roll = num(r[gear], gear, "root_start_roll_deg") * kDeg;
-            f.root_mag_um = num(r[gear], gear, "root_mag_um");
-        }
+        d = relief_of_result(path, geometry, config_path);
     } else {
         toml::table doc = parse_toml_file(path);
         TableReader root(path, doc, "");

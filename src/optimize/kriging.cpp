@@ -153,10 +153,11 @@ std::optional<double> kriging_objective(const Eigen::MatrixXd& Xs, const Eigen::
 
 KrigingModel::KrigingModel(Bounds bounds, KrigingOptions options) : bounds_(std::move(bounds)), options_(options) {
     options_.validate();
-    require(!bounds_.lower.empty() && bounds_.lower.size() == bounds_.upper.size(), "KrigingModel", "bounds size",
+    // The bounds and the training data come from gearopt's own problem and GA: a violation is a bug.
+    ensure(!bounds_.lower.empty() && bounds_.lower.size() == bounds_.upper.size(), "KrigingModel", "bounds size",
             bounds_.lower.size(), "equal, non-empty lower/upper");
     for (std::size_t k = 0; k < bounds_.lower.size(); ++k)
-        require(bounds_.lower[k] < bounds_.upper[k], "KrigingModel", "bounds[" + std::to_string(k) + "].lower",
+        ensure(bounds_.lower[k] < bounds_.upper[k], "KrigingModel", "bounds[" + std::to_string(k) + "].lower",
                 bounds_.lower[k], "lower < upper");
 }
 
@@ -166,11 +167,11 @@ const KrigingFitReport& KrigingModel::fit(const Eigen::MatrixXd& X, const Eigen:
     const auto t0 = std::chrono::steady_clock::now();
     const Eigen::Index d = static_cast<Eigen::Index>(bounds_.lower.size());
     const std::string w = "KrigingModel::fit";
-    require(X.cols() == d, w, "X.cols()", X.cols(), "X.cols() == dimension");
-    require(X.rows() == y.size(), w, "y.size()", y.size(), "y.size() == X.rows()");
-    require(X.allFinite() && y.allFinite(), w, "X, y", "non-finite entry", "finite data");
+    ensure(X.cols() == d, w, "X.cols()", X.cols(), "X.cols() == dimension");
+    ensure(X.rows() == y.size(), w, "y.size()", y.size(), "y.size() == X.rows()");
+    ensure(X.allFinite() && y.allFinite(), w, "X, y", "non-finite entry", "finite data");
     if (options_.log_transform)
-        require(y.size() == 0 || y.minCoeff() > 0.0, w, "min(y)", y.size() ? y.minCoeff() : 0.0,
+        ensure(y.size() == 0 || y.minCoeff() > 0.0, w, "min(y)", y.size() ? y.minCoeff() : 0.0,
                 "y > 0 with log_transform");
 
     KrigingFitReport rep;
@@ -327,7 +328,7 @@ const KrigingFitReport& KrigingModel::fit(const Eigen::MatrixXd& X, const Eigen:
 KrigingPrediction KrigingModel::predict(std::span<const double> x) const {
     if (!fitted_) throw NumericalError("KrigingModel::predict: model not fitted");
     const Eigen::Index d = Xs_.cols(), n = Xs_.rows();
-    require(static_cast<Eigen::Index>(x.size()) == d, "KrigingModel::predict", "x.size()", x.size(), "size == dimension");
+    ensure(static_cast<Eigen::Index>(x.size()) == d, "KrigingModel::predict", "x.size()", x.size(), "size == dimension");
     Eigen::VectorXd xs(d);
     for (Eigen::Index k = 0; k < d; ++k)
         xs(k) = (x[static_cast<std::size_t>(k)] - bounds_.lower[static_cast<std::size_t>(k)]) /

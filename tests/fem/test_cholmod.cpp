@@ -80,7 +80,7 @@ TEST_CASE("CholmodFactor is move-only and solves from several threads at once", 
     t2.join();
     REQUIRE(x1 == reference.leftCols(4));
     REQUIRE(x2 == reference.rightCols(4));
-    REQUIRE_THROWS_AS(moved.solve(Eigen::MatrixXd::Zero(3, 1)), gearopt::InputError);
+    REQUIRE_THROWS_AS(moved.solve(Eigen::MatrixXd::Zero(3, 1)), gearopt::InternalError);
 }
 
 TEST_CASE("An unconstrained stiffness is reported singular", "[fem][extreme]") {

@@ -183,5 +183,5 @@ TEST_CASE("Kriging input errors", "[input]") {
     CHECK(m.to_objective(m.predict(std::vector<double>{0.5}).mean) == Approx(2.0).epsilon(1e-6));
     Eigen::MatrixXd Xbad(3, 2);
     Xbad.setZero();
-    CHECK_THROWS_AS(m.fit(Xbad, y), gearopt::InputError);
+    CHECK_THROWS_AS(m.fit(Xbad, y), gearopt::InternalError);
 }

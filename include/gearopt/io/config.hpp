@@ -36,15 +36,22 @@ struct Case {
     ReliefDesign relief;
 };
 
-/// Reads and validates a case file. Throws InputError on any problem; nothing is written.
+/// Reads and validates a case file, every section of it: the stage sections too, whether or not the
+/// command uses them (validate_stage_sections). Throws InputError on any problem; nothing is written.
 Case load_case(const std::string& path);
+
+/// Checks the stage sections ([fem], [contact], [optimizer], [surrogate], [polish], [robust], [dynamics])
+/// with the readers of the stages that use them.
+void validate_stage_sections(const CaseConfig& config);
 
 /// Reads a [relief] table (type, [relief.pinion], [relief.gear]).
 ReliefInput read_relief(TableReader& relief_table);
 
 /// Reads a relief design from FILE: a TOML file with a [relief] table, or a result.json of
-/// `gearopt optimize` (its "relief" object). Validated against `geometry`.
-ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry);
+/// `gearopt optimize` (its "relief" object). A result.json must record the geometry of the pair of
+/// `config_path` (`geometry`): one of another pair is refused naming the first differing quantity, e.g.
+/// "R.json: geometry.pinion.teeth = 29 violates ... but the config has 23". Validated against `geometry`.
+ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry, const std::string& config_path);
 
 /// Top-level sections a case file may hold (others are errors).
 const std::vector<std::string>& known_sections();

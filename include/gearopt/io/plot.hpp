@@ -24,7 +24,13 @@ struct PlotSpec {
     int width = 900, height = 600;
 };
 
-/// Writes `stem`.gp and renders `stem`.svg. Returns false (with a warning on stderr) if gnuplot is absent
+/// `text` as a gnuplot string literal: single-quoted (taken literally; for file names, tic labels) or
+/// double-quoted (backslash escapes, used for titles). Newlines become spaces.
+std::string gnuplot_single_quoted(const std::string& text);
+std::string gnuplot_double_quoted(const std::string& text);
+
+/// Writes `stem`.gp and renders `stem`.svg (gnuplot runs in the folder of `stem`, without a shell, so any
+/// path works). Returns false (with a warning on stderr) if gnuplot is absent
 /// or failed.
 bool write_plot(const std::filesystem::path& stem, const PlotSpec& spec);
 

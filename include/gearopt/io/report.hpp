@@ -17,6 +17,9 @@ nlohmann::json geometry_json(const PairGeometry& g);
 /// Relief design as JSON (roll angles in degrees, root_end_roll_deg = start of active profile).
 nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
 
+/// Parses a JSON file (a result.json); a missing file or bad JSON is an InputError naming the file.
+nlohmann::json read_json_file(const std::string& path);
+
 /// The human-readable calculation sheet.
 std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, const std::string& title);
 
