@@ -192,7 +192,7 @@ void compare_geometry(const nlohmann::json& expected, const nlohmann::json& got,
         const double a = expected.get<double>();
         const double b = got.is_number() ? got.get<double>() : std::nan("");
         if (!(std::abs(a - b) <= 1e-6 * std::max({1.0, std::abs(a), std::abs(b)})))
-            throw input_error(result_path, key, got.dump(),
+            throw input_error(result_path, key, got.is_null() ? std::string("(missing)") : got.dump(),
                               "the rule: the result must come from the gear pair of " + config_path +
                                   ", but the config has " + num(a, 10));
     }

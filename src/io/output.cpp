@@ -72,7 +72,8 @@ fs::path folder_of(const std::string& text) {
 /// `p` with "-N" appended.
 fs::path with_suffix(const fs::path& p, int n) {
     fs::path s = p;
-    s += "-" + std::to_string(n);
+    s += '-';
+    s += std::to_string(n);
     return s;
 }
 
@@ -135,8 +136,15 @@ OutputDir OutputDir::create(const std::optional<std::string>& requested, const s
     } else {
         const std::string base = command + "-" + timestamp() + "-" + std::to_string(::getpid());
         final_path = default_parent / base;
-        std::error_code ec;
-        for (int n = 2; fs::exists(fs::symlink_status(final_path, ec)); ++n) final_path = with_suffix(default_parent / base, n);
+        // A name is free when neither the folder nor its staging exists (a staging of this PID is a leftover
+        // of a dead process that had it, or another folder of this very process).
+        auto taken = [](const fs::path& p) {
+            std::error_code ec;
+            fs::path staging = p;
+            staging += std::string(kPartial) + std::to_string(::getpid());
+            return fs::exists(fs::symlink_status(p, ec)) || fs::exists(fs::symlink_status(staging, ec));
+        };
+        for (int n = 2; taken(final_path); ++n) final_path = with_suffix(default_parent / base, n);
     }
     const std::string where = requested ? "--out" : "output folder";
     fs::path staging = final_path;
@@ -146,7 +154,7 @@ OutputDir OutputDir::create(const std::optional<std::string>& requested, const s
     for (fs::path p = staging.parent_path(); !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path())
         made.push_back(p);
     remove_stale_staging(staging.parent_path());
-    fs::remove_all(staging, ec);  // a leftover of an earlier process with this PID (that process is gone)
+    if (requested) fs::remove_all(staging, ec);  // a leftover of an earlier process with this PID (it is gone)
     ec.clear();
     fs::create_directories(staging, ec);
     if (ec) {

@@ -1,11 +1,16 @@
 // Shared helpers for the tests: paths to the source tree and the built executable, temporary files.
 #pragma once
 
+#include <cerrno>
 #include <cstdlib>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
 
 namespace gearopt::test {
 
@@ -40,6 +45,51 @@ inline int run_gearopt(const std::string& args, std::string& output, const TempD
     const std::string cmd = std::string(GEAROPT_BINARY) + " " + args + " >" + log + " 2>&1";
     const int status = std::system(cmd.c_str());
     output = read_file(log);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Starts the program argv[0] (a path) with the argument vector `all` (no shell: every argument arrives
+/// verbatim) in the folder `cwd`, stdout and stderr into `log`; returns the child's PID.
+inline pid_t spawn_program(std::vector<std::string> all, const std::filesystem::path& cwd, const std::filesystem::path& log) {
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const std::string cwd_s = cwd.string(), log_s = log.string();
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd < 0 || ::chdir(cwd_s.c_str()) != 0) ::_exit(126);
+        ::dup2(fd, STDOUT_FILENO);
+        ::dup2(fd, STDERR_FILENO);
+        ::execv(argv[0], argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+/// spawn_program for gearopt itself.
+inline pid_t spawn_gearopt(const std::vector<std::string>& args, const std::filesystem::path& cwd,
+                           const std::filesystem::path& log) {
+    std::vector<std::string> all{GEAROPT_BINARY};
+    all.insert(all.end(), args.begin(), args.end());
+    return spawn_program(std::move(all), cwd, log);
+}
+
+/// Waits for a child; returns its wait status.
+inline int wait_status(pid_t pid) {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return -1;
+    return status;
+}
+
+/// Runs gearopt with an argument vector in `cwd` (default: the temporary folder); returns the exit code
+/// (-1 if it did not exit normally) and captures stdout+stderr in `output`.
+inline int run_gearopt_args(const std::vector<std::string>& args, std::string& output, const TempDir& tmp,
+                            const std::filesystem::path& cwd = {}) {
+    const auto log = tmp.path / "run.log";
+    const int status = wait_status(spawn_gearopt(args, cwd.empty() ? tmp.path : cwd, log));
+    output = read_file(log.string());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
