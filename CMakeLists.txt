@@ -43,9 +43,22 @@ file(GLOB_RECURSE GEAROPT_LIB_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/contact/*.cpp ${PROJECT_SOURCE_DIR}/src/optimize/*.cpp
      ${PROJECT_SOURCE_DIR}/src/reliability/*.cpp ${PROJECT_SOURCE_DIR}/src/dynamics/*.cpp
      ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${PROJECT_SOURCE_DIR}/src/common/*.cpp)
-add_library(gearopt_lib STATIC ${GEAROPT_LIB_SOURCES})
+# The hash of the code that computes the FE compliance (fem, the geometry it meshes, the shared
+# error types), regenerated at build time: part of the compliance cache key, so no code change can
+# reuse a compliance computed by older code.
+file(GLOB GEAROPT_COMPLIANCE_CODE CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/fem/* ${PROJECT_SOURCE_DIR}/include/gearopt/fem/*
+     ${PROJECT_SOURCE_DIR}/src/geometry/* ${PROJECT_SOURCE_DIR}/include/gearopt/geometry/*
+     ${PROJECT_SOURCE_DIR}/include/gearopt/common/*)
+set(GEAROPT_CODE_HASH_HEADER ${PROJECT_BINARY_DIR}/generated/gearopt/fem/compliance_code_hash.hpp)
+add_custom_command(OUTPUT ${GEAROPT_CODE_HASH_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${GEAROPT_COMPLIANCE_CODE}"
+          -DOUT=${GEAROPT_CODE_HASH_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/hash_sources.cmake
+  DEPENDS ${GEAROPT_COMPLIANCE_CODE} ${PROJECT_SOURCE_DIR}/cmake/hash_sources.cmake
+  COMMENT "Hashing the FE compliance code" VERBATIM)
+add_library(gearopt_lib STATIC ${GEAROPT_LIB_SOURCES} ${GEAROPT_CODE_HASH_HEADER})
 target_include_directories(gearopt_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
-                           PRIVATE ${CHOLMOD_INCLUDE_DIR})
+                           PRIVATE ${CHOLMOD_INCLUDE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(gearopt_lib
   PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
   PRIVATE gearopt_warnings PkgConfig::NLOPT_CXX PkgConfig::FFTW3 ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
@@ -83,6 +96,10 @@ if(GEAROPT_BUILD_TESTS)
       ParseAndAddCatchTests(test_${stage})
     endif()
   endforeach()
+  # Every test process (and the gearopt runs it starts) uses this build tree's own compliance cache,
+  # never the user's: a test can neither reuse nor clobber a compliance of another build.
+  get_property(GEAROPT_ALL_TESTS DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${GEAROPT_ALL_TESTS} PROPERTIES ENVIRONMENT "GEAROPT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
 endif()
 
 # ---- benchmarks: built with Release optimisation, never run by CI ----

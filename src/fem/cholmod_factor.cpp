@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -154,14 +155,25 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& a, double min_pi
     c.quick_return_if_not_posdef = 1;
     c.print = 0;  // failures are reported by exception, not on stdout
     c.final_ll = 1;  // simplicial LL' too: LDL' would accept negative pivots of an indefinite matrix
-    std::vector<int> order;
-    if (impl_->n >= kCompressedOrderingMinSize) order = compressed_nested_dissection(view, c);
-    if (!order.empty()) {
-        c.nmethods = 1;
-        c.method[0].ordering = CHOLMOD_GIVEN;
-        impl_->factor = cholmod_analyze_p(&view, order.data(), nullptr, 0, &c);
-    } else {
-        impl_->factor = cholmod_analyze(&view, &c);
+    {
+        // METIS (5.1 as packaged) draws from the C library's rand(), re-seeded by srand at the start
+        // of each call: process-wide state. Two orderings at once (the two gears of a pair are built
+        // in two threads), or any other rand() call meanwhile, interleave their draws, and the order,
+        // so the fill and the rounding of the factor, depend on timing. One ordering at a time, and no
+        // rand() anywhere else in gearopt, make it a function of the matrix alone. cholmod_analyze
+        // may call METIS too, so the whole analysis is held. Cost: the orderings of the two gears
+        // run one after the other (a few % of a pair's build).
+        static std::mutex ordering_mutex;
+        const std::lock_guard<std::mutex> lock(ordering_mutex);
+        std::vector<int> order;
+        if (impl_->n >= kCompressedOrderingMinSize) order = compressed_nested_dissection(view, c);
+        if (!order.empty()) {
+            c.nmethods = 1;
+            c.method[0].ordering = CHOLMOD_GIVEN;
+            impl_->factor = cholmod_analyze_p(&view, order.data(), nullptr, 0, &c);
+        } else {
+            impl_->factor = cholmod_analyze(&view, &c);
+        }
     }
     if (impl_->factor == nullptr) {
         throw NumericalError("CholmodFactor: symbolic analysis failed (CHOLMOD status " + std::to_string(c.status) +
@@ -191,6 +203,11 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& a, double min_pi
 CholmodFactor::~CholmodFactor() = default;
 CholmodFactor::CholmodFactor(CholmodFactor&&) noexcept = default;
 CholmodFactor& CholmodFactor::operator=(CholmodFactor&&) noexcept = default;
+
+std::string CholmodFactor::library_version() {
+    return "CHOLMOD " + std::to_string(CHOLMOD_MAIN_VERSION) + "." + std::to_string(CHOLMOD_SUB_VERSION) + "." +
+           std::to_string(CHOLMOD_SUBSUB_VERSION);
+}
 
 int CholmodFactor::size() const { return impl_ ? impl_->n : 0; }
 

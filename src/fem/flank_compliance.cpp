@@ -4,9 +4,11 @@
 #include <gearopt/common/error.hpp>
 #include <gearopt/fem/assembly.hpp>
 #include <gearopt/fem/cholmod_factor.hpp>
+#include <gearopt/fem/compliance_cache.hpp>
 #include <gearopt/fem/dof_map.hpp>
 #include <gearopt/fem/point_locator.hpp>
 #include <gearopt/geometry/profile.hpp>
+#include <gearopt/fem/compliance_code_hash.hpp>  // generated at build time
 
 #include <chrono>
 #include <cmath>
@@ -23,7 +25,6 @@ namespace gearopt::fem {
 
 namespace {
 constexpr double pi = std::numbers::pi;
-constexpr const char* kCacheMagic = "gearopt-compliance-v1";
 
 /// Catmull–Rom weights on a uniform grid 0..n−1 at coordinate t (clamped); ghost points beyond the
 /// ends are linear extrapolations, folded into the real ones.
@@ -47,153 +48,6 @@ void cubic_weights(double t, int n, int idx[4], double w[4]) {
     }
 }
 
-std::uint64_t fnv1a(const void* data, size_t n, std::uint64_t h = 1469598103934665603ULL) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
-    return h;
-}
-
-
-// ---- binary cache -------------------------------------------------------------------------------
-struct Writer {
-    std::string bytes;
-    void raw(const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); }
-    void i64(std::int64_t v) { raw(&v, sizeof v); }
-    void f64(double v) { raw(&v, sizeof v); }
-    void mat(const Eigen::MatrixXd& m) {
-        i64(m.rows());
-        i64(m.cols());
-        raw(m.data(), sizeof(double) * m.size());
-    }
-};
-struct Reader {
-    const std::string& bytes;
-    size_t pos = 0;
-    bool ok = true;
-    void raw(void* p, size_t n) {
-        if (pos + n > bytes.size()) {
-            ok = false;
-            return;
-        }
-        std::memcpy(p, bytes.data() + pos, n);
-        pos += n;
-    }
-    std::int64_t i64() {
-        std::int64_t v = 0;
-        raw(&v, sizeof v);
-        return v;
-    }
-    double f64() {
-        double v = 0;
-        raw(&v, sizeof v);
-        return v;
-    }
-    Eigen::MatrixXd mat() {
-        const auto r = i64(), c = i64();
-        if (!ok || r < 0 || c < 0 || r * c > 100000000) {
-            ok = false;
-            return {};
-        }
-        Eigen::MatrixXd m(r, c);
-        raw(m.data(), sizeof(double) * m.size());
-        return m;
-    }
-};
-
-std::string serialise(const FlankCompliance& c) {
-    Writer w;
-    w.i64(c.z);
-    w.i64(c.max_offset);
-    w.f64(c.depth);
-    w.f64(c.load_half_width);
-    w.i64(static_cast<std::int64_t>(c.roll.size()));
-    for (double r : c.roll) w.f64(r);
-    w.f64(c.tip_corner.x());
-    w.f64(c.tip_corner.y());
-    for (size_t k = 0; k < c.nn.size(); ++k) {
-        w.mat(c.nn[k]);
-        w.mat(c.flank_from_tip[k]);
-        w.mat(c.tip_from_flank[k]);
-        w.mat(c.tip_from_tip[k]);
-    }
-    w.i64(c.dofs);
-    w.i64(c.elements);
-    return w.bytes;
-}
-
-bool deserialise(const std::string& bytes, FlankCompliance& c) {
-    Reader r{bytes};
-    c.z = static_cast<int>(r.i64());
-    c.max_offset = static_cast<int>(r.i64());
-    c.depth = r.f64();
-    c.load_half_width = r.f64();
-    const auto n = r.i64();
-    if (!r.ok || n < 4 || n > 10000 || c.max_offset < 0 || c.max_offset > 50) return false;
-    c.roll.resize(n);
-    for (auto& x : c.roll) x = r.f64();
-    c.tip_corner.x() = r.f64();
-    c.tip_corner.y() = r.f64();
-    const int offsets = 2 * c.max_offset + 1;
-    c.nn.resize(offsets);
-    c.flank_from_tip.resize(offsets);
-    c.tip_from_flank.resize(offsets);
-    c.tip_from_tip.resize(offsets);
-    for (int k = 0; k < offsets; ++k) {
-        c.nn[k] = r.mat();
-        c.flank_from_tip[k] = r.mat();
-        c.tip_from_flank[k] = r.mat();
-        const Eigen::MatrixXd t = r.mat();
-        if (!r.ok || t.rows() != 2 || t.cols() != 2 || c.nn[k].rows() != n || c.nn[k].cols() != n ||
-            c.flank_from_tip[k].rows() != n || c.flank_from_tip[k].cols() != 2 || c.tip_from_flank[k].rows() != 2 ||
-            c.tip_from_flank[k].cols() != n)
-            return false;
-        c.tip_from_tip[k] = t;
-    }
-    c.dofs = static_cast<int>(r.i64());
-    c.elements = static_cast<int>(r.i64());
-    return r.ok && r.pos == bytes.size();
-}
-
-std::filesystem::path cache_file(const std::string& dir, const std::string& key) {
-    char name[64];
-    std::snprintf(name, sizeof name, "compliance-%016llx.bin", static_cast<unsigned long long>(fnv1a(key.data(), key.size())));
-    return std::filesystem::path(dir) / name;
-}
-
-/// Loads a cache file; false (never an exception) if it is missing, stale or corrupt.
-bool load_cache(const std::filesystem::path& file, const std::string& key, FlankCompliance& out) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return false;
-    const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    // layout: magic \n key \n u64 payload-size, payload, u64 checksum
-    const std::string head = std::string(kCacheMagic) + "\n" + key + "\n";
-    if (all.size() < head.size() + 16 || all.compare(0, head.size(), head) != 0) return false;
-    std::uint64_t size = 0, sum = 0;
-    std::memcpy(&size, all.data() + head.size(), 8);
-    if (all.size() != head.size() + 16 + size) return false;
-    const std::string payload = all.substr(head.size() + 8, size);
-    std::memcpy(&sum, all.data() + head.size() + 8 + size, 8);
-    if (fnv1a(payload.data(), payload.size()) != sum) return false;
-    return deserialise(payload, out);
-}
-
-void store_cache(const std::filesystem::path& file, const std::string& key, const FlankCompliance& c) {
-    std::error_code ec;
-    std::filesystem::create_directories(file.parent_path(), ec);
-    const std::string payload = serialise(c);
-    const std::uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
-    std::filesystem::path tmp = file;
-    tmp += ".tmp" + std::to_string(std::rand());
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << kCacheMagic << "\n" << key << "\n";
-        out.write(reinterpret_cast<const char*>(&size), 8);
-        out << payload;
-        out.write(reinterpret_cast<const char*>(&sum), 8);
-        if (!out) return;  // a cache that cannot be written is only slower next time
-    }
-    std::filesystem::rename(tmp, file, ec);
-}
 }  // namespace
 
 void ComplianceSettings::validate(const std::string& where) const {
@@ -255,7 +109,7 @@ double FlankCompliance::tip_per_tip(int k, const Eigen::Vector2d& dir_k, const E
 std::string compliance_cache_key(const GearGeometry& g, const GearMeshSettings& m, const ComplianceSettings& s) {
     std::ostringstream k;
     k.precision(17);
-    k << "model=" << kCacheMagic << " gearopt=" << GEAROPT_VERSION << " z=" << g.z << " m=" << g.m << " alpha=" << g.alpha << " x=" << g.x << " ra=" << g.ra << " rf=" << g.rf
+    k << "code=" << GEAROPT_COMPLIANCE_CODE_HASH << " solver=" << CholmodFactor::library_version() << " z=" << g.z << " m=" << g.m << " alpha=" << g.alpha << " x=" << g.x << " ra=" << g.ra << " rf=" << g.rf
       << " rin=" << g.r_inner << " h_a0=" << g.h_a0 << " rho=" << g.rho << " s=" << g.s << " E=" << g.E << " nu=" << g.nu
       << " | teeth=" << m.teeth << " across=" << m.across << " flank=" << m.flank << " fillet=" << m.fillet
       << " foot=" << m.foot << " root=" << m.root << " rim=" << m.rim << " grading=" << m.flank_grading
@@ -278,11 +132,18 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     const std::string key = compliance_cache_key(g, mesh_settings, s);
     FlankCompliance c;
     c.gear_name = g.name;
-    if (cache_dir && load_cache(cache_file(*cache_dir, key), key, c)) {
-        c.gear_name = g.name;
-        c.from_cache = true;
-        c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        return c;
+    const std::optional<std::filesystem::path> entry =
+        cache_dir && usable_cache_dir(*cache_dir) ? std::optional(compliance_cache_file(*cache_dir, key)) : std::nullopt;
+    if (entry) {
+        const CacheRead read = load_compliance_entry(*entry, key, s.samples, s.max_offset, c);
+        if (read.status == CacheLookup::hit) {
+            c.from_cache = true;
+            c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            return c;
+        }
+        if (read.status == CacheLookup::invalid)
+            std::fprintf(stderr, "gearopt: warning: FE compliance cache entry %s %s; computing it again\n",
+                         entry->c_str(), read.reason.c_str());
     }
 
     const GearBody body = build_gear_body(g, mesh_settings);
@@ -383,7 +244,10 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         }
     }
     c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (cache_dir) store_cache(cache_file(*cache_dir, key), key, c);
+    if (entry) {
+        if (const std::string why = store_compliance_entry(*entry, key, c); !why.empty())
+            std::fprintf(stderr, "gearopt: warning: FE compliance not cached: %s\n", why.c_str());
+    }
     return c;
 }
 

@@ -11,6 +11,7 @@
 #include <Eigen/SparseCore>
 
 #include <memory>
+#include <string>
 
 namespace gearopt::fem {
 
@@ -29,6 +30,10 @@ public:
     CholmodFactor& operator=(CholmodFactor&&) noexcept;
     CholmodFactor(const CholmodFactor&) = delete;
     CholmodFactor& operator=(const CholmodFactor&) = delete;
+
+    /// "CHOLMOD x.y.z" of the headers compiled against (part of the compliance cache key: another
+    /// version may round differently).
+    static std::string library_version();
 
     int size() const;
     /// Solution X of A X = B for n × m `b` (all columns in one CHOLMOD call, BLAS-3 in the
