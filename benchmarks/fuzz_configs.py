@@ -313,6 +313,7 @@ class Fuzzer:
         self.required = set()
         for text in self.bases.values():
             self.required |= {k[2] for k in key_lines(text.splitlines())}
+            self.required |= {s[1] for s in section_starts(text.splitlines())}
         self.geometries = {}
         self.lock = threading.Lock()
         self.outcomes = collections.Counter()

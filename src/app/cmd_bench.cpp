@@ -330,6 +330,7 @@ int run_bench(const BenchOptions& o) {
     std::snprintf(line, sizeof line, "total wall time %.1f s\n", wall);
     std::cout << line;
 
+    j["warnings"] = c.geometry.warnings;
     io::write_text(out.file("bench.json"), j.dump(2) + "\n");
     io::write_text(out.file("summary.csv"), summary.str());
     {

@@ -111,6 +111,7 @@ int run_dynamics(const DynamicsOptions& o) {
     std::cout << io::dynamics_summary(designs, s);
     nlohmann::json j = io::dynamics_json(designs, c.geometry, s);
     j["config"] = o.config;
+    j["warnings"] = c.geometry.warnings;
     j["timing"] = {{"compliance_s", build.compliance_seconds},
                    {"compliance_cached", build.compliance_cached},
                    {"sweep_wall_s", sweep_s},

@@ -184,6 +184,7 @@ int run_optimize(const OptimizeOptions& o) {
     j["config"] = o.config;
     j["torque_Nmm"] = torque;
     j["geometry"] = io::geometry_json(c.geometry);
+    j["warnings"] = c.geometry.warnings;
     io::write_text(out.file("result.json"), j.dump(2) + "\n");
 
     io::CsvTable hist{{"generation", "best_um", "mean_um", "online_um", "offline_um", "exact_evaluations",

@@ -257,6 +257,7 @@ int run_reliability(const ReliabilityOptions& o) {
     j["relief"] = io::relief_json(nominal, c.geometry);
     j["torque_Nmm"] = torque;
     j["wall_time_s"] = st.seconds;
+    j["warnings"] = c.geometry.warnings;
     io::write_text(out.file("reliability.json"), j.dump(2) + "\n");
 
     const auto& names = opt::GearReliefProblem::parameter_names();

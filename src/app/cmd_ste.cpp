@@ -36,8 +36,13 @@ int run_ste(const SteOptions& o) {
     }
     if (o.no_cache) settings.use_cache = false;
     const double torque = o.torque ? *o.torque : c.config.pair.torque_Nmm;
-    require(torque >= 0, "--torque-Nmm", "T", torque, "the rule: torque >= 0");
+    require(torque > 0, "--torque-Nmm", "T", torque, "the rule: torque > 0");
+    if (o.torque) check_load(c.geometry, torque, "--torque-Nmm", "T");
     const ReliefDesign relief = o.relief ? io::load_relief_file(*o.relief, c.geometry) : c.relief;
+    if (o.torque || o.relief) {  // the validity warnings of the design at the load analysed
+        std::erase_if(c.geometry.warnings, [](const std::string& w) { return w.rfind("relief.", 0) == 0; });
+        for (auto& w : relief_warnings(relief, c.geometry, "relief")) c.geometry.warnings.push_back(std::move(w));
+    }
     print_warnings(c.geometry);
     io::OutputDir out = io::OutputDir::create(o.out, "ste");
 
@@ -60,6 +65,7 @@ int run_ste(const SteOptions& o) {
 
     nlohmann::json j = io::ste_json(model, relief, torque, e, s, timing);
     j["config"] = o.config;
+    j["warnings"] = c.geometry.warnings;
     io::write_text(out.file("ste.json"), j.dump(2) + "\n");
     io::write_text(out.file("ste.csv"), io::ste_csv(model, e));
     io::write_text(out.file("ste_curve_points.csv"), io::ste_curve_points_csv(model, e));

@@ -1,8 +1,9 @@
-// Rack-generated spur gear geometry (see include/gearopt/geometry/gear.hpp and reference.md §1).
+// Rack-generated spur gear geometry (see include/gearopt/geometry/gear.hpp and docs/theory.md §2).
 #include <gearopt/geometry/gear.hpp>
 
 #include <gearopt/common/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -29,7 +30,75 @@ void check_stated(std::vector<std::string>* w, const std::string& what, std::opt
         warn(w, what + ": stated " + fmt(*stated) + ", computed " + fmt(computed) + " (differ by " +
                     fmt(std::abs(*stated - computed)) + " > " + fmt(tol) + ")");
 }
+std::string sci(double v) {
+    std::ostringstream s;
+    s.precision(4);
+    s << v;
+    return s.str();
+}
+
+// Inertia against a steel ring of the gear's own size, bore to tip (docs/theory.md §14): a real gear
+// body has 0.3-1 of it; a millionth (or a billion times) is a unit slip, not a gear.
+void check_inertia(const GearGeometry& g, const GearInput& in, const std::string& at, std::vector<std::string>* w) {
+    constexpr double steel_kg_m3 = 7850.0;
+    const double ro = g.ra * 1e-3, ri = g.r_inner * 1e-3, b = g.face_width * 1e-3;
+    const double ring = steel_kg_m3 * pi * b * (ro * ro * ro * ro - ri * ri * ri * ri) / 2.0;
+    const double ratio = in.inertia_kgm2 / ring;
+    const std::string what = " (a steel ring of the gear's size, bore to tip, has " + sci(ring) + " kg m^2; check the unit kg m^2)";
+    if (!(ratio >= 1e-6 && ratio <= 1e9))
+        throw input_error(at, "inertia_kgm2", in.inertia_kgm2,
+                          "the rule: 1e-6 <= inertia / steel-ring inertia <= 1e9; it is " + sci(ratio) + what);
+    if (ratio < 0.05 || ratio > 1e4)
+        warn(w, in.name + " inertia " + sci(in.inertia_kgm2) + " kg m^2 is " + sci(ratio) +
+                    " times that of a steel ring of its size (plausible: 0.05 to 1e4)" + what.substr(0, what.find(';')) + ")");
+}
 }  // namespace
+
+NominalLoad nominal_load(const PairGeometry& p, double torque_Nmm) {
+    NominalLoad n;
+    const GearGeometry &g1 = p.pinion, &g2 = p.gear;
+    const double b = std::min(g1.face_width, g2.face_width);
+    n.line_load_N_per_mm = torque_Nmm / (g1.rb * b);
+    const double rho1 = p.C, rho2 = p.T1T2 - p.C;  // radii of curvature at the operating pitch point
+    n.radius_mm = rho1 * rho2 / (rho1 + rho2);
+    n.e_star_MPa = 1.0 / ((1 - g1.nu * g1.nu) / g1.E + (1 - g2.nu * g2.nu) / g2.E);
+    n.half_width_mm = std::sqrt(4.0 * n.line_load_N_per_mm * n.radius_mm / (pi * n.e_star_MPa));
+    n.hertz_pressure_MPa = n.half_width_mm > 0 ? 2.0 * n.line_load_N_per_mm / (pi * n.half_width_mm) : 0.0;
+    // ISO 6336-1 method B single-pair stiffness c'_th·C_B of a steel pair, scaled by the pair's modulus
+    // 2 E1 E2/(E1 + E2) against 206000 MPa (docs/theory.md §7); a rough estimate, floored at q' >= 0.02.
+    const double z1 = g1.z, z2 = g2.z, x1 = g1.x, x2 = g2.x;
+    const double q = 0.04723 + 0.15551 / z1 + 0.25791 / z2 - 0.00635 * x1 - 0.11654 * x1 / z1 - 0.00193 * x2 -
+                     0.24188 * x2 / z2 + 0.00529 * x1 * x1 + 0.00182 * x2 * x2;
+    const double h_fp = 0.5 * (g1.h_a0 + g2.h_a0) / g1.m;
+    const double c_b = (1 + 0.5 * (1.2 - h_fp)) * (1 - 0.02 * (20.0 - g1.alpha * 180 / pi));
+    const double e_pair = 2 * g1.E * g2.E / (g1.E + g2.E);
+    n.single_pair_stiffness = std::max(0.1, 1.0 / std::max(q, 0.02) * std::max(c_b, 0.5)) * e_pair / 206000.0;
+    n.deflection_um = n.line_load_N_per_mm / n.single_pair_stiffness;
+    return n;
+}
+
+void check_load(PairGeometry& p, double torque_Nmm, const std::string& where, const std::string& key) {
+    const NominalLoad n = nominal_load(p, torque_Nmm);
+    p.nominal = n;
+    std::erase_if(p.warnings, [](const std::string& w) { return w.rfind("load:", 0) == 0; });  // a new torque
+    const double limit_um = 100.0 * p.pinion.m;  // 0.1 m in µm
+    if (!(n.deflection_um <= limit_um))
+        throw input_error(where, key, torque_Nmm,
+                          "the rule: the estimated deflection of one tooth pair, P/c' = " + sci(n.deflection_um) +
+                              " um (line load P = T/(r_b1 b) = " + sci(n.line_load_N_per_mm) +
+                              " N/mm, ISO 6336-1 single-pair stiffness c' = " + sci(n.single_pair_stiffness) +
+                              " N/(mm um) for these moduli of elasticity), must stay below 0.1 m = " + sci(limit_um) +
+                              " um: the model assumes small displacements (contact points, normals and candidate "
+                              "pairs of the unloaded teeth)");
+    const double stress_limit = std::min(2500.0, 0.022 * n.e_star_MPa);
+    if (n.hertz_pressure_MPa > stress_limit)
+        p.warnings.push_back("load: the Hertz pressure at the pitch point with the whole load on one pair is " +
+                             fmt(n.hertz_pressure_MPa, 0) + " MPa (" + key + " = " + sci(torque_Nmm) + "), above " +
+                             fmt(stress_limit, 0) +
+                             " MPa = min(2500 MPa, 0.022 E*): beyond the contact strength of any gear steel "
+                             "(ISO 6336-5 sigma_Hlim <= 1650 MPa), the flanks would yield; the elastic model is "
+                             "outside its validity");
+}
 
 double involute_function(double t) { return std::tan(t) - t; }
 
@@ -115,7 +184,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
         throw input_error(at, "outer_diameter_mm", in.outer_diameter_mm,
                           "the rule: the tip circle must lie outside the base circle (d_b = " + fmt(2 * g.rb, 4) + " mm)");
 
-    // Form circle (involute–fillet junction) and undercut (reference.md §1).
+    // Form circle (involute–fillet junction) and undercut (docs/theory.md §2.2).
     const double d_t = g.h_a0 - g.x * g.m - g.rho * (1.0 - std::sin(g.alpha));
     const double lever = g.r * std::sin(g.alpha) - d_t / std::sin(g.alpha);
     if (lever >= 0) {
@@ -168,6 +237,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     if (g.tip_thickness < 0.2 * g.m)
         warn(w, in.name + " tip is nearly pointed: tip thickness " + fmt(g.tip_thickness, 4) + " mm < 0.2 m = " +
                     fmt(0.2 * g.m, 4) + " mm");
+    check_inertia(g, in, at, w);
     return g;
 }
 
@@ -190,6 +260,16 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
         throw input_error(where, "pair.centre_distance_mm", p.a_w,
                           "the rule: must exceed the base-circle distance r_b1 + r_b2 = " + fmt(g1.rb + g2.rb, 4) + " mm");
     p.alpha_w = std::acos(cos_aw);
+    // The tip circles must overlap on the line of action, else the teeth never meet (this also keeps a
+    // huge centre distance from turning into infinite backlash and NaN roll angles).
+    {
+        const double path = std::sqrt(g1.ra * g1.ra - g1.rb * g1.rb) + std::sqrt(g2.ra * g2.ra - g2.rb * g2.rb) -
+                            p.a_w * std::sin(p.alpha_w);
+        if (!(path > 0))
+            throw input_error(where, "pair.centre_distance_mm", p.a_w,
+                              "the rule: the teeth must mesh, i.e. the path of contact g_a1 + g_a2 - a_w sin(alpha_w) = " +
+                                  sci(path) + " mm must be > 0 (centre distance too large for these tip diameters)");
+    }
     p.p_b = pi * g1.m * std::cos(g1.alpha);
     p.r_w1 = g1.rb / cos_aw;
     p.r_w2 = g2.rb / cos_aw;
@@ -265,6 +345,25 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
         check_stated(&p.warnings, "backlash on the line of action 2b [mm]", in.stated_backlash_loa_mm, p.backlash_loa, 5e-3);
     check_stated(&p.warnings, "transmission ratio", in.stated_transmission_ratio, p.transmission_ratio, 5e-4);
     check_stated(&p.warnings, "contact ratio", in.stated_contact_ratio, p.contact_ratio, 5e-4);
+
+    // Where the model leaves its validity (docs/theory.md §14): warnings, not errors.
+    if (p.contact_ratio < 1.0)
+        p.warnings.push_back("contact ratio " + fmt(p.contact_ratio, 4) +
+                             " < 1: contact is not continuous; the STE commands refuse this pair");
+    else if (p.contact_ratio < 1.1)
+        p.warnings.push_back("contact ratio " + fmt(p.contact_ratio, 4) +
+                             " is near 1: single contact over most of the cycle, the hand-over happens on the tip "
+                             "corners, so the STE depends on the tip edge model and on errors more than on the relief");
+    if (p.contact_ratio >= 2.0)
+        p.warnings.push_back("high contact ratio " + fmt(p.contact_ratio, 4) +
+                             " >= 2: the relief ranges (starts between the operating pitch point and the flank ends) "
+                             "and Harris's rule assume 1 < contact ratio < 2; results are outside the validated cases");
+    const double e_ratio = std::max(g1.E / g2.E, g2.E / g1.E);
+    if (e_ratio > 10.0)
+        p.warnings.push_back("the Young's moduli differ by a factor " + fmt(e_ratio, 1) +
+                             " > 10: the softer gear takes nearly all the deflection; the model (one linear material "
+                             "per body) is validated on steel pairs only");
+    check_load(p, in.torque_Nmm, where, "pair.torque_Nmm");
     return p;
 }
 

@@ -4,6 +4,8 @@
 #include <gearopt/common/error.hpp>
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <numbers>
 #include <sstream>
 
@@ -59,7 +61,35 @@ void validate_relief(const ReliefDesign& d, const PairGeometry& g, const std::st
                 range(ra.sap, ra.pitch) + " (from the start of active profile to the operating pitch point)");
         require(f.tip_mag_um >= 0, where, name + ".tip_mag_um", f.tip_mag_um, "the rule: magnitude >= 0 um");
         require(f.root_mag_um >= 0, where, name + ".root_mag_um", f.root_mag_um, "the rule: magnitude >= 0 um");
+        // A relief cannot remove more than half the tooth where it is largest (docs/theory.md §14).
+        const GearGeometry& gg = k == 0 ? g.pinion : g.gear;
+        const double tip_um = 500.0 * gg.tip_thickness, root_um = 500.0 * gg.thickness_at(gg.radius_at_roll(ra.sap));
+        require(f.tip_mag_um <= tip_um, where, name + ".tip_mag_um", f.tip_mag_um,
+                "the rule: magnitude <= half the tip thickness = " + std::to_string(tip_um) + " um");
+        require(f.root_mag_um <= root_um, where, name + ".root_mag_um", f.root_mag_um,
+                "the rule: magnitude <= half the tooth thickness at the start of active profile = " +
+                    std::to_string(root_um) + " um");
     }
+}
+
+std::vector<std::string> relief_warnings(const ReliefDesign& d, const PairGeometry& g, const std::string& prefix) {
+    std::vector<std::string> out;
+    const double defl = g.nominal.deflection_um;
+    for (int k = 0; k < 2; ++k) {
+        const FlankRelief& f = k == 0 ? d.pinion : d.gear;
+        const std::string name = prefix + (k == 0 ? ".pinion" : ".gear");
+        for (const auto& [key, mag] : {std::pair{".tip_mag_um", f.tip_mag_um}, std::pair{".root_mag_um", f.root_mag_um}}) {
+            if (!(mag > 10.0 * defl && mag > 1.0)) continue;
+            std::ostringstream s;
+            s.precision(4);
+            s << name << key << " = " << mag << " um is " << (defl > 0 ? mag / defl : INFINITY)
+              << " times the estimated deflection of one tooth pair at this load (" << defl
+              << " um): the load never closes such a relief, so that part of the flank carries nothing (a "
+                 "shortened profile rather than a relief); more than 10 times is outside the validated range";
+            out.push_back(s.str());
+        }
+    }
+    return out;
 }
 
 std::vector<KChartPoint> kchart(const ReliefDesign& d, const PairGeometry& g, int n) {

@@ -22,7 +22,8 @@ GearInput read_gear(TableReader t, const std::string& name) {
     GearInput g;
     g.name = name;
     g.teeth = static_cast<int>(t.integer("teeth", [](long long v) { return v >= 5 && v <= 1000; }, "5 <= teeth <= 1000"));
-    g.module_mm = t.number("module_mm", positive, "module_mm > 0");
+    // Hard limits (docs/theory.md §14): outside them the model is meaningless, not merely inaccurate.
+    g.module_mm = t.number("module_mm", [](double v) { return v >= 0.01 && v <= 100; }, "0.01 <= module_mm <= 100");
     g.pressure_angle_deg = t.number("pressure_angle_deg", [](double v) { return v >= 10 && v <= 35; },
                                     "10 <= pressure_angle_deg <= 35");
     const bool has_mm = t.has("addendum_modification_mm"), has_x = t.has("profile_shift_coefficient");
@@ -53,7 +54,8 @@ GearInput read_gear(TableReader t, const std::string& name) {
         require(g.hob_addendum_mm > g.hob_tip_radius_mm, t.file(), name + ".hob_addendum_mm", g.hob_addendum_mm,
                 "the rule: hob_addendum_mm > hob_tip_radius_mm");
     }
-    g.youngs_modulus_MPa = t.number("youngs_modulus_MPa", positive, "youngs_modulus_MPa > 0");
+    g.youngs_modulus_MPa = t.number("youngs_modulus_MPa", [](double v) { return v >= 100 && v <= 1.2e6; },
+                                    "100 <= youngs_modulus_MPa <= 1.2e6 (soft polymers to diamond)");
     g.poisson_ratio = t.number("poisson_ratio", [](double v) { return v > 0 && v < 0.5; }, "0 < poisson_ratio < 0.5");
     g.inertia_kgm2 = t.number("inertia_kgm2", positive, "inertia_kgm2 > 0");
     g.mass_kg = t.optional_number("mass_kg", positive, "mass_kg > 0");
@@ -118,7 +120,7 @@ Case load_case(const std::string& path) {
         TableReader t = root.table("pair");
         PairInput& p = c.config.pair;
         p.centre_distance_mm = t.number("centre_distance_mm", positive, "centre_distance_mm > 0");
-        p.torque_Nmm = t.number("torque_Nmm", non_negative, "torque_Nmm >= 0");
+        p.torque_Nmm = t.number("torque_Nmm", positive, "torque_Nmm > 0 (the STE and the mesh stiffness need a load)");
         p.damping_ratio = t.number_or("damping_ratio", 0.01, [](double v) { return v >= 0 && v < 1; }, "0 <= damping_ratio < 1");
         p.stated_backlash_mm = t.optional_number("backlash_mm", non_negative, "backlash_mm >= 0");
         p.stated_backlash_loa_mm = t.optional_number("backlash_line_of_action_mm", non_negative, ">= 0");
@@ -141,6 +143,7 @@ Case load_case(const std::string& path) {
         c.relief.pinion = c.config.relief.pinion;
         c.relief.gear = c.config.relief.gear;
         validate_relief(c.relief, c.geometry, path);
+        for (auto& w : relief_warnings(c.relief, c.geometry, "relief")) c.geometry.warnings.push_back(std::move(w));
     } else {
         c.relief = no_relief(c.geometry);
     }

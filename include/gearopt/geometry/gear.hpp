@@ -1,6 +1,6 @@
 // Rack-generated spur gear geometry: involute flank, trochoidal fillet, pair kinematics.
 //
-// Formulas: reference.md §1 (after ISO 21771 / Litvin): involute polar half-angle
+// Formulas: docs/theory.md §2 (after ISO 21771 / Litvin): involute polar half-angle
 // θ(R) = s/(2r) + inv α − inv α_R; trochoidal fillet as the envelope of the hob's tip round;
 // operating pressure angle from the centre distance; path of contact A–E along the line of action.
 // Conventions: mm and rad; the tooth centre line is the +y axis; the "right" flank has x > 0.
@@ -91,6 +91,18 @@ struct RollAngles {
     double sap = 0, pitch = 0, tip = 0;  ///< ξ (dimensionless, radians of roll)
 };
 
+/// The scale of the load (docs/theory.md §14): the whole pinion torque on one pair at the operating pitch
+/// point. Used by the validity checks, not by the contact analysis.
+struct NominalLoad {
+    double line_load_N_per_mm = 0;     ///< P = T1/(r_b1 b), b the smaller face width
+    double radius_mm = 0;              ///< relative radius of curvature at the pitch point
+    double e_star_MPa = 0;             ///< plane-strain contact modulus E*
+    double half_width_mm = 0;          ///< Hertz half-width a
+    double hertz_pressure_MPa = 0;     ///< Hertz peak pressure p0
+    double single_pair_stiffness = 0;  ///< ISO 6336-1 c'_th C_B, scaled by E [N/(mm µm)]
+    double deflection_um = 0;          ///< P / c'
+};
+
 /// Geometry of the pair in mesh.
 struct PairGeometry {
     GearGeometry pinion, gear;
@@ -112,7 +124,8 @@ struct PairGeometry {
     double tip_clearance1 = 0, tip_clearance2 = 0;  ///< a_w − r_a1 − r_f2, a_w − r_a2 − r_f1 [mm]
     double transmission_ratio = 0;         ///< z1/z2
     bool fillet_interference1 = false, fillet_interference2 = false;
-    std::vector<std::string> warnings;     ///< disagreements with stated values, thin tips, ...
+    NominalLoad nominal;                   ///< at the case's torque (check_load)
+    std::vector<std::string> warnings;     ///< disagreements with stated values, thin tips, validity, ...
 };
 
 /// Derives one gear's geometry; throws InputError for impossible data (pointed tip, tool too wide, ...).
@@ -122,6 +135,13 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where,
 /// Derives the pair geometry; throws InputError for a pair that cannot mesh (tip–root interference,
 /// centre distance below the zero-backlash one, ...). Warnings go into `warnings`.
 PairGeometry make_pair_geometry(const PairInput& in, const std::string& where);
+
+/// The nominal load state of `g` under pinion torque `torque_Nmm` (docs/theory.md §14).
+NominalLoad nominal_load(const PairGeometry& g, double torque_Nmm);
+
+/// Sets g.nominal for `torque_Nmm`; throws InputError naming `key` where the deflection leaves small
+/// displacements, warns where the contact stress leaves the elastic range (docs/theory.md §14).
+void check_load(PairGeometry& g, double torque_Nmm, const std::string& where, const std::string& key);
 
 /// Refuses a pair that the contact analysis cannot handle (contact ratio < 1, fillet interference,
 /// undercut): throws InputError naming the figure.

@@ -1,5 +1,5 @@
 // Profile modifications (tip and root relief) as deviations normal to the involute, functions of the
-// roll angle ξ (paper §3, Fig. 2; reference.md §1):
+// roll angle ξ (paper §3, Fig. 2; docs/theory.md §3):
 //   tip:  e(ξ) = C_t · u^p,  u = (ξ − ξ_ts)/(ξ_tip − ξ_ts)  for ξ > ξ_ts,
 //   root: e(ξ) = C_r · u^p,  u = (ξ_rs − ξ)/(ξ_rs − ξ_re)   for ξ < ξ_rs,
 // p = 1 (linear) or 2 (parabolic), ξ_re the roll angle of the start of active profile. Between ξ_rs and
@@ -46,6 +46,10 @@ double relief_um(const ReliefDesign& d, const PairGeometry& g, int gear_index, d
 /// root start in [ξ_sap, ξ_pitch], magnitudes ≥ 0. Throws InputError naming `where`, the key, the
 /// value and the allowed range.
 void validate_relief(const ReliefDesign& d, const PairGeometry& g, const std::string& where);
+
+/// Validity warnings of a design (docs/theory.md §14): magnitudes more than 10 times the estimated
+/// deflection of one tooth pair at g.nominal's load. `prefix` names the design in the messages ("relief").
+std::vector<std::string> relief_warnings(const ReliefDesign& d, const PairGeometry& g, const std::string& prefix);
 
 /// One row of the K-chart (deviation against roll angle).
 struct KChartPoint {
