@@ -1,4 +1,4 @@
-// Benchmark of the dynamics stage: one backward sweep of the square-wave design of reference.md §6
+// Benchmark of the dynamics stage: one backward sweep of the square-wave design of docs/theory.md §13.4
 // (7 harmonics, ζ = 0.01, F̄ = 0.3, λ̄ = 1e4) over the default grid Ω = 0.3…2.5 with 301 points, on one
 // thread. Target: at most 60 s. Prints the wall time and where it goes: per-frequency cost, the split
 // between transient integration and shooting, and the share of right-hand-side evaluations.

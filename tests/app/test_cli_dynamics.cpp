@@ -64,18 +64,17 @@ TEST_CASE("gearopt dynamics on the paper pair: both designs and directions with 
     for (const char* f : {"dynamics.json", "sweep.csv", "amplitude_frequency.gp", "mesh_stiffness.gp",
                           "stiffness_spectrum.gp"})
         CHECK(std::filesystem::exists(std::filesystem::path(dir) / f));
-    // The shared contract checker, where this machine has it (the keys are also checked below).
-    const std::string checker = "/work/shared/contracts/check.py";
-    if (std::filesystem::exists(checker)) {
-        const int rc = std::system(("python3 " + checker + " dynamics " + dir + "/dynamics.json >" +
-                                    (tmp.path / "check.log").string() + " 2>&1").c_str());
-        INFO(test::read_file((tmp.path / "check.log").string()));
-        CHECK(rc == 0);
-    }
-
+    // The dynamics.json contract: the keys and types that scripts rely on.
     const auto j = nlohmann::json::parse(test::read_file(dir + "/dynamics.json"));
-    for (const char* key : {"omega_n_rad_s", "b_mm", "sweeps", "period_doubling", "contact_loss_ranges"}) CHECK(j.contains(key));
-    for (const auto& r : j["period_doubling"]) CHECK((r["design"].is_string() && r["from"].is_number() && r["to"].is_number()));
+    for (const char* key : {"omega_n_rad_s", "b_mm", "sweeps", "period_doubling", "contact_loss_ranges", "warnings"})
+        CHECK(j.contains(key));
+    CHECK((j["omega_n_rad_s"].is_number() && j["b_mm"].is_number() && j["warnings"].is_array()));
+    for (const char* list : {"period_doubling", "contact_loss_ranges"})
+        for (const auto& r : j[list]) CHECK((r["design"].is_string() && r["from"].is_number() && r["to"].is_number()));
+    for (const auto& s : j["sweeps"]) {
+        CHECK((s["design"].is_string() && s["direction"].is_string()));
+        for (const char* list : {"ratio", "max", "min", "rms", "period", "contact_loss"}) CHECK(s[list].is_array());
+    }
     CHECK(j["b_mm"].get<double>() == Approx(0.156).margin(5e-4));  // 2b = 0.312 mm (Table 2)
     CHECK(j["omega_n_rad_s"].get<double>() > 1000.0);
     CHECK(j["settings"]["samples"] == 15);

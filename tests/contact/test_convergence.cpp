@@ -2,7 +2,7 @@
 // than 1 % from the default FE mesh to the next finer one (refinement × 1.5) and by less than 0.5 % from
 // 64 to 128 mesh positions, for the paper pair unmodified and with a strong relief; the single-pair
 // compliance at the pitch point (FE part read at depth d plus the Hertz term δ_H(d)) changes by less
-// than 2 % when d varies by ±50 % (reference.md §2: nothing counted twice). The fast case checks the
+// than 2 % when d varies by ±50 % (docs/theory.md §4.3: nothing counted twice). The fast case checks the
 // rate on coarse meshes: successive changes of the single-pair compliance shrink under refinement.
 #include <catch2/catch.hpp>
 

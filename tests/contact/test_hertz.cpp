@@ -1,4 +1,4 @@
-// Tests of the plane-strain Hertz line-contact term (hertz.hpp): reference.md §2 numbers, the d ≫ a
+// Tests of the plane-strain Hertz line-contact term (hertz.hpp): docs/theory.md §4.2 numbers, the d ≫ a
 // asymptote, the analytic slope against finite differences, monotonicity/concavity, the F → 0 limit.
 #include <catch2/catch.hpp>
 
@@ -24,14 +24,14 @@ HertzContact steel_pair(double depth1 = 1, double depth2 = 1) {
     return c;
 }
 
-// The far-field form of one body's compression (reference.md §2), valid for d ≫ a.
+// The far-field form of one body's compression (docs/theory.md §4.2), valid for d ≫ a.
 double asymptotic_body_approach(double p, double a, double e, double nu, double d) {
     return 2 * p * (1 - nu * nu) / (std::numbers::pi * e) * (std::log(2 * d / a) - nu / (2 * (1 - nu)));
 }
 
 }  // namespace
 
-TEST_CASE("Hertz: reference.md one-body compressions for P = 300 N/mm, R = 10 mm, steel", "[hertz][exact]") {
+TEST_CASE("Hertz: docs/theory.md one-body compressions for P = 300 N/mm, R = 10 mm, steel", "[hertz][exact]") {
     const HertzContact c = steel_pair();
     const double load = 300 * c.face_width;
     const double a = hertz_half_width(c, load);
@@ -74,7 +74,7 @@ TEST_CASE("Hertz: the exact form tends to the logarithmic asymptote for d >> a",
         previous = rel;
     }
     REQUIRE(previous < 1e-8);
-    // reference.md: the asymptote is about 2.6 % low at d = 0.5 mm in the example.
+    // docs/theory.md §4.2: the asymptote is about 2.6 % low at d = 0.5 mm in the example.
     const double exact_half = hertz_body_approach(p, a, kSteelE, kSteelNu, 0.5);
     const double low = 1 - asymptotic_body_approach(p, a, kSteelE, kSteelNu, 0.5) / exact_half;
     REQUIRE(low > 0.025);

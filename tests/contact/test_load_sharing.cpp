@@ -183,7 +183,7 @@ TEST_CASE("Load sharing: two linear springs reproduce the closed form", "[load-s
     for (int trial = 0; trial < 2000; ++trial) {
         const double k1 = 1e5 * (1 + 9 * u(rng)), k2 = 1e5 * (1 + 9 * u(rng));
         const double e1 = 40e-3 * u(rng), e2 = 40e-3 * u(rng), w = std::pow(10.0, 1 + 4 * u(rng));
-        // Closed form (reference.md §2).
+        // Closed form (docs/theory.md §5.2).
         double ste = (w + k1 * e1 + k2 * e2) / (k1 + k2);
         double f1 = k1 * (ste - e1), f2 = k2 * (ste - e2);
         if (f1 <= 0) {

@@ -7,7 +7,7 @@
 
 namespace gearopt::dyn::testcases {
 
-/// Rectangular mesh stiffness of reference.md §6: contact ratio 1.6 (double contact over a pulse of
+/// Rectangular mesh stiffness of docs/theory.md §13.4: contact ratio 1.6 (double contact over a pulse of
 /// width 0.6 starting at phase 0), k_double/k_single = 1.8, `n` samples normalised to mean 1.
 inline std::vector<double> square_wave_samples(int n = 256) {
     std::vector<double> s(static_cast<std::size_t>(n));

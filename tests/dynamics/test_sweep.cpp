@@ -1,4 +1,4 @@
-// Tests of frequency sweeps: the square-wave regression of reference.md §6 (backward and forward),
+// Tests of frequency sweeps: the square-wave regression of docs/theory.md §13.4 (backward and forward),
 // range/jump helpers, and deterministic parallel execution.
 #include <catch2/catch.hpp>
 
@@ -18,7 +18,7 @@ SweepOptions reference_grid(SweepDirection d) {
     SweepOptions o;
     o.omega_min = 0.3;
     o.omega_max = 2.5;
-    o.points = 111;  // ΔΩ = 0.02 as in reference.md §6
+    o.points = 111;  // ΔΩ = 0.02 as in docs/theory.md §13.4
     o.direction = d;
     return o;
 }
@@ -44,7 +44,7 @@ const SweepPoint& at(const Sweep& s, double om) {
 
 }  // namespace
 
-TEST_CASE("square-wave backward sweep (dOmega = 0.02) against reference.md sec. 6", "[regression]") {
+TEST_CASE("square-wave backward sweep (dOmega = 0.02) against docs/theory.md sec. 13.4", "[regression]") {
     const GearDynamicModel m(testcases::square_wave_case());
     const Sweep s = run_sweep(m, reference_grid(SweepDirection::backward)).at(0);
     const auto pd = period_doubling_ranges(s);
@@ -96,7 +96,7 @@ TEST_CASE("square-wave backward sweep (dOmega = 0.02) against reference.md sec. 
     CHECK(loss_at_112);
 }
 
-TEST_CASE("square-wave forward sweep (dOmega = 0.02) against reference.md sec. 6", "[regression]") {
+TEST_CASE("square-wave forward sweep (dOmega = 0.02) against docs/theory.md sec. 13.4", "[regression]") {
     const GearDynamicModel m(testcases::square_wave_case());
     const Sweep s = run_sweep(m, reference_grid(SweepDirection::forward)).at(0);
     const auto pd = period_doubling_ranges(s);

@@ -1,4 +1,4 @@
-// Geometry stage: the paper's pair (Table 2) and the FZG C pair (reference.md §1) against their
+// Geometry stage: the paper's pair (Table 2) and the FZG C pair (docs/theory.md §2.4) against their
 // published figures; involute, fillet and junction against their definitions; extreme geometries.
 #include <catch2/catch.hpp>
 

@@ -58,7 +58,7 @@ TEST_CASE("polish on Rosenbrock-8 and Rastrigin-8 near the minimum, all three al
         double ro_target, ra_target;
     };
     // Measured (Rosenbrock-8 / Rastrigin-8): BOBYQA 7.1e-12 in 297 / 4.5e-12, SBPLX 4.7e-3 after 4000
-    // (it stalls for 3 < n < 12, reference.md section 5) / 4.9e-12, Nelder-Mead 1.6e-13 / 1.6e-10.
+    // (it stalls for 3 < n < 12, docs/theory.md §11) / 4.9e-12, Nelder-Mead 1.6e-13 / 1.6e-10.
     for (const Case c : {Case{LocalAlgorithm::bobyqa, 2000, 1e-8, 1e-8}, Case{LocalAlgorithm::sbplx, 4000, 1e-2, 1e-8},
                          Case{LocalAlgorithm::nelder_mead, 4000, 1e-6, 1e-6}}) {
         PolishOptions po;

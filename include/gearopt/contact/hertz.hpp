@@ -1,5 +1,5 @@
 // Local Hertz term of a plane-strain line contact: the compression of both bodies between the contact
-// surface and a reference point at depth d on the load axis (reference.md §2).
+// surface and a reference point at depth d on the load axis (docs/theory.md §4.2).
 //
 //   P = F/b (line load), 1/R = 1/ρ1 + 1/ρ2, 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2, a = sqrt(4PR/(πE*)),
 //   one body:  δ(d) = (2P/(πE)) [ (1−ν²) asinh(d/a) − ν(1+ν) (d sqrt(a²+d²) − d²)/a² ]   (exact for any d),

@@ -1,4 +1,4 @@
-// Load sharing among the candidate contacts of one mesh position (reference.md §2): the static
+// Load sharing among the candidate contacts of one mesh position (docs/theory.md §5.2): the static
 // transmission error Δ and the contact loads F from the linear complementarity-type problem
 //
 //   w_i = Σ_j Λ_ij F_j + δ_i(F_i) + g_i − c_i Δ ≥ 0,   F_i ≥ 0,   F_i w_i = 0,   Σ_i c_i F_i = W,

@@ -1,5 +1,5 @@
 // Loaded tooth contact analysis (LTCA) of a spur gear pair over one mesh cycle: the exact evaluator
-// behind every STE that gearopt reports (reference.md §2; paper §2 eqs. 6–7, §3).
+// behind every STE that gearopt reports (docs/theory.md §5, §6, §8; paper §2 eqs. 6–7, §3).
 //
 // Two phases. Precompute (MeshModel, once per geometry and FE compliance): at each of N mesh positions
 // over one base pitch, the candidate contacts — the tooth pairs on the theoretical path A–E, and outside
@@ -227,7 +227,7 @@ struct SteSummary {
 
 /// Compliance of one tooth pair at the operating pitch point [mm/N]: both bodies' FE part on the diagonal
 /// at C plus the Hertz approach per unit load at the load `load_N` (the reference-depth check of
-/// reference.md §2).
+/// docs/theory.md §4.3).
 double pitch_point_pair_compliance(const PairGeometry& g, const fem::FlankCompliance& pinion,
                                    const fem::FlankCompliance& gear, double load_N);
 

@@ -41,7 +41,7 @@ struct FourierSeries {
 /// DFT of n samples taken at phases θ_i = 2π i/n, i = 0..n−1 (first sample at phase 0), truncated to
 /// `harmonics` harmonics; harmonics = −1 keeps all N = ⌊(n−1)/2⌋ that n samples resolve (paper: n = 15,
 /// N = 7). With n = 2N+1 the series interpolates the samples; oversampled data (n ≫ 2N) avoids the
-/// aliasing of a coarse DFT (reference.md §6). Throws InputError for n < 3 or harmonics > ⌊(n−1)/2⌋.
+/// aliasing of a coarse DFT (docs/theory.md §13.1). Throws InputError for n < 3 or harmonics > ⌊(n−1)/2⌋.
 [[nodiscard]] FourierSeries fourier_from_samples(const std::vector<double>& samples, int harmonics = -1);
 
 /// Eq. 9 as printed: ψ = s_ts1/d_g1 [rad], s_ts1 the pinion tooth-space thickness at the operating pitch

@@ -19,7 +19,7 @@
 // shooting supplies its exact location, period and multipliers.
 //
 // Budget: the transient from a distance δ0 decays like exp(−ζτ), i.e. needs about
-// Ω ln(δ0/tol)/(2πζ) mesh cycles (reference.md §6). With shooting the transient only has to come
+// Ω ln(δ0/tol)/(2πζ) mesh cycles (docs/theory.md §13.3). With shooting the transient only has to come
 // within reach_distance (1e-3 b) instead of tol, which usually takes tens of cycles. The give-up
 // budget is 3× the estimate with δ0 = 1 b and tol = shooting_tolerance (at least 200 periods); for a
 // slowly attracting candidate (|μ| near 1) it is extended, up to 20000 periods, to twice the time its
@@ -154,7 +154,7 @@ struct SteadyState {
 [[nodiscard]] SteadyState find_steady_state(const GearDynamicModel& model, double omega, const State& y_start,
                                             const SteadyStateOptions& options = {});
 
-/// Transient estimate Ω ln(δ0/tol)/(2πζ) in mesh cycles (reference.md §6); +inf for ζ = 0.
+/// Transient estimate Ω ln(δ0/tol)/(2πζ) in mesh cycles (docs/theory.md §13.3); +inf for ζ = 0.
 [[nodiscard]] double transient_cycle_estimate(double omega, double damping_ratio, double delta0, double tol);
 
 }  // namespace gearopt::dyn

@@ -1,5 +1,5 @@
 // Influence coefficients of a gear body's flank: the global (FE) part of the compliance seen by the
-// contact analysis, sampled consistently with the local Hertz term (reference.md §2).
+// contact analysis, sampled consistently with the local Hertz term (docs/theory.md §4.1, §4.3).
 //
 // Load cases on the right flank of tooth 0 (the loaded tooth): a unit line load (1 N per mm of face
 // width) spread as a Hertz pressure of half-width a_ref around each of n sample points of the flank,

@@ -1,7 +1,7 @@
 // Optimizer benchmark (gearopt bench): every method runs on the same exact evaluator for several seeds;
 // each run is the recorder's trace (best-so-far exact value and wall time after every exact
 // evaluation, all optimizer and surrogate overhead included). From the traces this file computes the
-// statistics of reference.md section 4: relative error against a best-known value at evaluation
+// statistics of docs/theory.md §10: relative error against a best-known value at evaluation
 // budgets and at wall times (median and quartiles over seeds), evaluations and seconds to reach a
 // target, and the break-even exact-evaluation cost of the surrogate GA against the paper's GA.
 //

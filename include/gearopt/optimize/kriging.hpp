@@ -10,7 +10,7 @@
 // the analytic gradient dJ/dpsi_k = tr(R^-1 dR_k) - alpha^T dR_k alpha / sigma^2, alpha = R^-1 (y - beta)
 // (Rasmussen & Williams 2006, eq. 5.9, with beta, sigma^2 at their optimum). NLopt LD_LBFGS, bounded
 // l_k in [min_factor, max_factor] x (data range of dimension k), multistart on the first fit,
-// warm-started from the previous length scales afterwards (reference.md section 4).
+// warm-started from the previous length scales afterwards (docs/theory.md §10).
 // Bounded cost: at most max_points training points (the best half by y plus the most recent), the
 // likelihood is maximised on at most hyperparameter_points of them (evenly spaced rows), and the
 // final factorisation uses all of them.

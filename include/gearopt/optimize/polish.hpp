@@ -1,5 +1,5 @@
 // Local derivative-free polish of a GA champion with NLopt (BOBYQA by default, SBPLX or Nelder-Mead
-// selectable), in the box scaled to [0,1]^d (reference.md section 5):
+// selectable), in the box scaled to [0,1]^d (docs/theory.md §11):
 //   - finite bounds, initial step <= half the (unit) range, an exact-evaluation budget;
 //   - NLopt's returned point is not trusted: the polish keeps its own best exactly evaluated point,
 //     clipped into the bounds (results can sit an ulp outside);
