@@ -81,15 +81,20 @@ void check_load(PairGeometry& p, double torque_Nmm, const std::string& where, co
     const NominalLoad n = nominal_load(p, torque_Nmm);
     p.nominal = n;
     std::erase_if(p.warnings, [](const std::string& w) { return w.rfind("load:", 0) == 0; });  // a new torque
-    const double limit_um = 100.0 * p.pinion.m;  // 0.1 m in µm
+    const double limit_um = 250.0 * p.pinion.m;  // 0.25 m in µm
     if (!(n.deflection_um <= limit_um))
         throw input_error(where, key, torque_Nmm,
                           "the rule: the estimated deflection of one tooth pair, P/c' = " + sci(n.deflection_um) +
                               " um (line load P = T/(r_b1 b) = " + sci(n.line_load_N_per_mm) +
                               " N/mm, ISO 6336-1 single-pair stiffness c' = " + sci(n.single_pair_stiffness) +
-                              " N/(mm um) for these moduli of elasticity), must stay below 0.1 m = " + sci(limit_um) +
+                               " N/(mm um) for these moduli of elasticity), must stay below 0.25 m = " + sci(limit_um) +
                               " um: the model assumes small displacements (contact points, normals and candidate "
                               "pairs of the unloaded teeth)");
+    if (n.deflection_um > 50.0 * p.pinion.m)
+        p.warnings.push_back("load: the estimated deflection of one tooth pair is " + sci(n.deflection_um) + " um (" +
+                             key + " = " + sci(torque_Nmm) + "), more than 0.05 m = " + sci(50.0 * p.pinion.m) +
+                             " um: large displacements, the contact points, normals and candidate pairs of the "
+                             "unloaded teeth are only approximate");
     const double stress_limit = std::min(2500.0, 0.022 * n.e_star_MPa);
     if (n.hertz_pressure_MPa > stress_limit)
         p.warnings.push_back("load: the Hertz pressure at the pitch point with the whole load on one pair is " +
@@ -180,6 +185,12 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     if (g.rf <= g.r_inner)
         throw input_error(at, "inner_diameter_mm", in.inner_diameter_mm,
                           "the rule: the bore must be inside the root circle (root diameter " + fmt(2 * g.rf, 4) + " mm)");
+    // The bore is clamped (docs/theory.md §4.1): a bore much smaller than the gear tends to a point support,
+    // where plane elasticity has no finite displacement and the FE mesh degenerates.
+    if (g.r_inner < 0.05 * g.rf)
+        throw input_error(at, "inner_diameter_mm", in.inner_diameter_mm,
+                          "the rule: the bore must be at least 0.05 x the root diameter = " + fmt(0.1 * g.rf, 4) +
+                              " mm (the clamped bore of the model; smaller tends to a point support)");
     if (g.ra <= g.rb)
         throw input_error(at, "outer_diameter_mm", in.outer_diameter_mm,
                           "the rule: the tip circle must lie outside the base circle (d_b = " + fmt(2 * g.rb, 4) + " mm)");

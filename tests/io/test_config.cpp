@@ -69,7 +69,7 @@ TEST_CASE("bad configs are refused with file, key, value and rule", "[io][config
     }
     SECTION("negative module") {
         CHECK_THAT(load_error(edit(b, "module_mm = 3.0", "module_mm = -3.0")),
-                   Contains("pinion.module_mm = -3") && Contains("module_mm > 0"));
+                   Contains("pinion.module_mm = -3") && Contains("0.01 <= module_mm <= 100"));
     }
     SECTION("Poisson's ratio out of range") {
         CHECK_THAT(load_error(edit(b, "poisson_ratio = 0.3", "poisson_ratio = 0.6")),
@@ -116,5 +116,78 @@ TEST_CASE("bad configs are refused with file, key, value and rule", "[io][config
     SECTION("unknown relief key") {
         CHECK_THAT(load_error(b + edit(kRelief, "root_mag_um = 5.0", "root_mag_um = 5.0\nroot_magnitude = 1")),
                    Contains("relief.pinion.root_magnitude") && Contains("unknown key"));
+    }
+}
+
+namespace {
+io::Case load_text(const std::string& text) {
+    test::TempDir tmp;
+    return io::load_case(tmp.write("case.toml", text));
+}
+
+bool has_warning(const io::Case& c, const std::string& part) {
+    for (const auto& w : c.geometry.warnings)
+        if (w.find(part) != std::string::npos) return true;
+    return false;
+}
+}  // namespace
+
+TEST_CASE("absurd physics is refused with the key and the rule (docs/theory.md 14.1)", "[io][config][input][extreme]") {
+    const std::string b = base_config();
+    CHECK_THAT(load_error(edit(b, "torque_Nmm = 470000.0", "torque_Nmm = 1e20")),
+               Contains("pair.torque_Nmm = 1e+20") && Contains("must stay below 0.25 m"));
+    CHECK_THAT(load_error(edit(b, "torque_Nmm = 470000.0", "torque_Nmm = 0")),
+               Contains("pair.torque_Nmm = 0") && Contains("torque_Nmm > 0"));
+    CHECK_THAT(load_error(edit(b, "youngs_modulus_MPa = 206000.0", "youngs_modulus_MPa = 1e-9")),
+               Contains("pinion.youngs_modulus_MPa = 1e-09") && Contains("100 <= youngs_modulus_MPa <= 1.2e6"));
+    CHECK_THAT(load_error(edit(b, "inertia_kgm2 = 0.0008076", "inertia_kgm2 = 1e-300")),
+               Contains("inertia_kgm2 = 1e-300") && Contains("steel-ring inertia"));
+    CHECK_THAT(load_error(edit(b, "centre_distance_mm = 111.0", "centre_distance_mm = 1e300")),
+               Contains("pair.centre_distance_mm = 1e+300") && Contains("the teeth must mesh"));
+    CHECK_THAT(load_error(edit(b, "centre_distance_mm = 111.0", "centre_distance_mm = 120.0")),
+               Contains("pair.centre_distance_mm = 120") && Contains("the teeth must mesh"));
+    CHECK_THAT(load_error(edit(b, "inner_diameter_mm = 40.0", "inner_diameter_mm = 0.1")),
+               Contains("inner_diameter_mm = 0.1") && Contains("at least 0.05 x the root diameter"));
+    CHECK_THAT(load_error(b + edit(kRelief, "tip_mag_um = 10.0", "tip_mag_um = 1e300")),
+               Contains("relief.pinion.tip_mag_um = 1e+300") && Contains("half the tip thickness"));
+    CHECK_THAT(load_error(b + edit(kRelief, "root_mag_um = 5.0", "root_mag_um = 5000")),
+               Contains("relief.pinion.root_mag_um = 5000") && Contains("start of active profile"));
+}
+
+TEST_CASE("where the model leaves its validity the case loads with a warning (docs/theory.md 14.2)", "[io][config][extreme]") {
+    const std::string b = base_config();
+    SECTION("the shipped cases carry no validity warning") {
+        const io::Case c = io::load_case(test::source_path("configs/paper_case_a.toml"));
+        CHECK_FALSE(has_warning(c, "load:"));
+        CHECK(c.geometry.nominal.deflection_um > 20.0);  // the estimate is of the order of the mean STE
+        CHECK(c.geometry.nominal.deflection_um < 60.0);
+        CHECK(c.geometry.nominal.hertz_pressure_MPa > 1000.0);
+        CHECK(c.geometry.nominal.hertz_pressure_MPa < 2000.0);
+    }
+    SECTION("contact stress far beyond any steel") {
+        const io::Case c = load_text(edit(b, "torque_Nmm = 470000.0", "torque_Nmm = 3e6"));
+        CHECK(has_warning(c, "Hertz pressure"));
+        CHECK(has_warning(c, "pair.torque_Nmm"));
+    }
+    SECTION("a very large deflection") {
+        CHECK(has_warning(load_text(edit(b, "torque_Nmm = 470000.0", "torque_Nmm = 5e6")), "more than 0.05 m"));
+    }
+    SECTION("extreme stiffness ratio between the gears") {
+        std::string t = b;
+        t.replace(t.rfind("youngs_modulus_MPa = 206000.0"), 29, "youngs_modulus_MPa = 6866.67");
+        CHECK(has_warning(load_text(t), "differ by a factor 30"));
+    }
+    SECTION("a relief far larger than the deflection") {
+        const io::Case c = load_text(b + edit(kRelief, "tip_mag_um = 10.0", "tip_mag_um = 900"));
+        CHECK(has_warning(c, "relief.pinion.tip_mag_um = 900 um"));
+        CHECK_FALSE(has_warning(c, "relief.gear"));
+    }
+    SECTION("contact ratio near 1") {
+        const io::Case c = load_text(edit(edit(b, "outer_diameter_mm = 93.1", "outer_diameter_mm = 91.9"),
+                                          "outer_diameter_mm = 139.7", "outer_diameter_mm = 138.5"));
+        CHECK(has_warning(c, "is near 1"));
+    }
+    SECTION("an inertia out of proportion to the gear") {
+        CHECK(has_warning(load_text(edit(b, "inertia_kgm2 = 0.0008076", "inertia_kgm2 = 0.00001")), "steel ring"));
     }
 }
