@@ -369,6 +369,11 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
         p.warnings.push_back("high contact ratio " + fmt(p.contact_ratio, 4) +
                              " >= 2: the relief ranges (starts between the operating pitch point and the flank ends) "
                              "and Harris's rule assume 1 < contact ratio < 2; results are outside the validated cases");
+    for (const GearGeometry* g : {&g1, &g2})
+        if (g->face_width < g->m)
+            p.warnings.push_back(g->name + " face width " + fmt(g->face_width, 3) + " mm is less than the module: the " +
+                                 "model is plane strain (a face wide against the tooth); a thin gear is closer to "
+                                 "plane stress, about (1 - nu^2) = " + fmt(1 - g->nu * g->nu, 3) + " times as stiff");
     const double e_ratio = std::max(g1.E / g2.E, g2.E / g1.E);
     if (e_ratio > 10.0)
         p.warnings.push_back("the Young's moduli differ by a factor " + fmt(e_ratio, 1) +

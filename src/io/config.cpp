@@ -33,7 +33,9 @@ GearInput read_gear(TableReader t, const std::string& name) {
     g.profile_shift_mm = has_mm ? t.number("addendum_modification_mm", [](double v) { return std::abs(v) < 1e3; }, "|value| < 1000")
                                 : g.module_mm * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; },
                                                          "-3 <= x <= 3");
-    g.face_width_mm = t.number("face_width_mm", positive, "face_width_mm > 0");
+    const double m = g.module_mm;
+    g.face_width_mm = t.number("face_width_mm", [m](double v) { return v >= 0.01 * m && v <= 1000 * m; },
+                               "0.01 module_mm <= face_width_mm <= 1000 module_mm");
     g.hob_tip_radius_mm = t.number("hob_tip_radius_mm", non_negative, "hob_tip_radius_mm >= 0");
     g.outer_diameter_mm = t.number("outer_diameter_mm", positive, "outer_diameter_mm > 0");
     g.inner_diameter_mm = t.number("inner_diameter_mm", positive, "inner_diameter_mm > 0");

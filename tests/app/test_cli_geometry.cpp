@@ -40,3 +40,26 @@ TEST_CASE("gearopt geometry on a bad config exits 2 and writes nothing", "[app][
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path)) ++entries;
     CHECK(entries == 2);  // bad.toml and the run log only
 }
+
+TEST_CASE("gearopt geometry: validity warnings on stderr and in geometry.json, absurd physics exits 2", "[app][cli][extreme]") {
+    test::TempDir tmp;
+    std::string text = test::read_file(test::source_path("configs/paper_case_a.toml"));
+    text.replace(text.find("torque_Nmm = 470000.0"), 21, "torque_Nmm = 3e6");
+    const std::string cfg = tmp.write("hot.toml", text);
+    const std::string dir = (tmp.path / "run").string();
+    std::string out;
+    REQUIRE(test::run_gearopt("geometry " + cfg + " --out " + dir, out, tmp) == 0);
+    CHECK_THAT(out, Contains("gearopt: warning: load: the Hertz pressure"));
+    const auto j = nlohmann::json::parse(test::read_file(dir + "/geometry.json"));
+    REQUIRE(j["warnings"].is_array());
+    bool found = false;
+    for (const auto& w : j["warnings"]) found = found || w.get<std::string>().find("Hertz pressure") != std::string::npos;
+    CHECK(found);
+    // The same file with an absurd torque is refused, naming the key, and writes nothing.
+    text.replace(text.find("torque_Nmm = 3e6"), 16, "torque_Nmm = 1e20");
+    const std::string absurd = tmp.write("absurd.toml", text);
+    const std::string dir2 = (tmp.path / "run2").string();
+    CHECK(test::run_gearopt("geometry " + absurd + " --out " + dir2, out, tmp) == 2);
+    CHECK_THAT(out, Contains("absurd.toml") && Contains("pair.torque_Nmm = 1e+20") && Contains("0.25 m"));
+    CHECK_FALSE(std::filesystem::exists(dir2));
+}

@@ -146,6 +146,8 @@ TEST_CASE("absurd physics is refused with the key and the rule (docs/theory.md 1
                Contains("pair.centre_distance_mm = 1e+300") && Contains("the teeth must mesh"));
     CHECK_THAT(load_error(edit(b, "centre_distance_mm = 111.0", "centre_distance_mm = 120.0")),
                Contains("pair.centre_distance_mm = 120") && Contains("the teeth must mesh"));
+    CHECK_THAT(load_error(edit(b, "face_width_mm = 20.0", "face_width_mm = 1e-300")),
+               Contains("pinion.face_width_mm = 1e-300") && Contains("0.01 module_mm <= face_width_mm"));
     CHECK_THAT(load_error(edit(b, "inner_diameter_mm = 40.0", "inner_diameter_mm = 0.1")),
                Contains("inner_diameter_mm = 0.1") && Contains("at least 0.05 x the root diameter"));
     CHECK_THAT(load_error(b + edit(kRelief, "tip_mag_um = 10.0", "tip_mag_um = 1e300")),
@@ -186,6 +188,9 @@ TEST_CASE("where the model leaves its validity the case loads with a warning (do
         const io::Case c = load_text(edit(edit(b, "outer_diameter_mm = 93.1", "outer_diameter_mm = 91.9"),
                                           "outer_diameter_mm = 139.7", "outer_diameter_mm = 138.5"));
         CHECK(has_warning(c, "is near 1"));
+    }
+    SECTION("a face width below the module (plane strain)") {
+        CHECK(has_warning(load_text(edit(b, "face_width_mm = 20.0", "face_width_mm = 2.0")), "plane strain"));
     }
     SECTION("an inertia out of proportion to the gear") {
         CHECK(has_warning(load_text(edit(b, "inertia_kgm2 = 0.0008076", "inertia_kgm2 = 0.00001")), "steel ring"));
