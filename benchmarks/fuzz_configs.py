@@ -273,9 +273,10 @@ def file_keys(text):
     return names
 
 
-def names_a_key(message, case_text, required_keys, paths, flags):
-    """True when an exit-2 message names what the user wrote (a key, the file, a flag) or a key the
-    file lacks."""
+def names_a_key(message, texts, required_keys, paths, flags):
+    """True when an exit-2 message names what the user wrote: a key written in one of the input files
+    (`texts`), a required key that a file lacks, a flag, or the file itself for file-level errors
+    (syntax, not found, not JSON)."""
     if any(p in message for p in paths) and ("TOML syntax error" in message or "file not found" in message
                                              or "not valid JSON" in message):
         return True
@@ -287,11 +288,8 @@ def names_a_key(message, case_text, required_keys, paths, flags):
         key = m.group(1).strip("[]'\"")
         if key in flags:
             return True
-        written = file_keys(case_text)
+        written = set().union(*(file_keys(t) for t in texts))
         if key in written or key.split(".")[-1] in written:
-            return True
-    for f in flags:
-        if f in message:
             return True
     return False
 
@@ -314,6 +312,8 @@ class Fuzzer:
         for text in self.bases.values():
             self.required |= {k[2] for k in key_lines(text.splitlines())}
             self.required |= {s[1] for s in section_starts(text.splitlines())}
+        self.required |= {"relief", "pinion", "gear", "type", "tip_start_roll_deg", "tip_mag_um", "root_start_roll_deg",
+                          "root_mag_um"}
         self.geometries = {}
         self.lock = threading.Lock()
         self.outcomes = collections.Counter()
@@ -359,7 +359,7 @@ class Fuzzer:
             notes += rnotes
         return case_path, relief, notes
 
-    def run_one(self, cmd, folder, out_dir, json_name, case_text, paths, flags):
+    def run_one(self, cmd, folder, out_dir, json_name, texts, paths, flags):
         """Runs one command; returns (outcome label, [failure categories], stdout, stderr)."""
         try:
             p = subprocess.run(cmd, cwd=folder, env=self.env, capture_output=True, timeout=self.args.timeout)
@@ -389,7 +389,7 @@ class Fuzzer:
             fails.append("left-behind")
         if rc == 2:
             msg = next((l for l in err.splitlines() if l.startswith("gearopt: error:")), err)
-            if not names_a_key(msg, case_text, self.required, paths, flags):
+            if not names_a_key(msg, texts, self.required, paths, flags):
                 fails.append("unnamed-key")
         staging = [e for e in os.listdir(folder) if ".partial-" in e]
         if staging:
@@ -413,10 +413,18 @@ class Fuzzer:
             ste += ["--relief", relief]
             flags.append("--relief")
         runs.append(("ste", ste, os.path.join(folder, "ste"), "ste.json", flags))
+        texts = [case_text]
+        if relief:
+            with open(relief, "rb") as f:
+                rtext = f.read().decode("utf-8", "replace")
+            if relief.endswith(".json"):  # its keys, written as TOML lines for file_keys
+                rtext = "[relief]\n" + "".join(f"{k} = 0\n" for k in re.findall(r'"(\w+)"\s*:', rtext))
+            texts.append(rtext)
         results = []
         for name, cmd, out_dir, json_name, fl in runs:
-            paths = [case_path] + ([relief] if relief else [])
-            label, fails, out, err = self.run_one(cmd, folder, out_dir, json_name, case_text, paths, fl + [relief or case_path])
+            paths = [case_path] + ([relief] if relief and name == "ste" else [])
+            label, fails, out, err = self.run_one(cmd, folder, out_dir, json_name, texts if name == "ste" else texts[:1],
+                                                  paths, fl)
             results.append((name, cmd, label, fails, out, err))
         with self.lock:
             for name, cmd, label, fails, out, err in results:
