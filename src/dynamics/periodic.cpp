@@ -1,6 +1,7 @@
 // Integration over excitation periods (smoothed or exact event-located contact), variational equations,
 // Newton shooting on the Poincaré map and Floquet classification; see periodic.hpp for the method.
 #include "gearopt/dynamics/periodic.hpp"
+#include "gearopt/common/units.hpp"
 
 #include "gearopt/common/error.hpp"
 

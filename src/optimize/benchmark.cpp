@@ -1,5 +1,6 @@
 // Benchmark statistics and method runners (see benchmark.hpp for the conventions).
 #include "gearopt/optimize/benchmark.hpp"
+#include "gearopt/common/units.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,5 +1,6 @@
 // The paper's binary GA (Bonori et al. 2008, section 4, eqs. 12-20, Fig. 4); see binary_ga.hpp.
 #include "gearopt/optimize/binary_ga.hpp"
+#include "gearopt/common/units.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,6 @@
 // NLopt local derivative-free polish in the unit-scaled box (see polish.hpp).
 #include "gearopt/optimize/polish.hpp"
+#include "gearopt/common/units.hpp"
 
 #include <algorithm>
 #include <cmath>

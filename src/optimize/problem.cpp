@@ -1,5 +1,6 @@
 // Exact-evaluation recorder and thread-pool batch evaluation (see problem.hpp).
 #include "gearopt/optimize/problem.hpp"
+#include "gearopt/common/units.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace gearopt::fem::test {
+namespace gearopt::fem::fe_test {
 
 /// Axis-aligned rectangle [x0, x1] × [y0, y1] meshed by nx × ny elements.
 inline Mesh rectangle_mesh(double x0, double x1, double y0, double y1, int nx, int ny) {
@@ -55,4 +55,4 @@ inline Eigen::VectorXd solve_static(const Eigen::SparseMatrix<double>& k, const 
     return map.expand(factor.solve(map.reduce_load(k, f)));
 }
 
-}  // namespace gearopt::fem::test
+}  // namespace gearopt::fem::fe_test

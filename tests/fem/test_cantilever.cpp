@@ -40,7 +40,7 @@ struct Cantilever {
 
 // FE tip deflection u_y(L, 0) with nx = 5 k, ny = k elements.
 double fe_tip_deflection(const Cantilever& beam, int k) {
-    const Mesh mesh = test::rectangle_mesh(0.0, kLength, -kDepth / 2, kDepth / 2, 5 * k, k);
+    const Mesh mesh = fe_test::rectangle_mesh(0.0, kLength, -kDepth / 2, kDepth / 2, 5 * k, k);
     const PlaneStrainMaterial material{beam.e_plane_strain, beam.nu_plane_strain};
     const double tol = 1e-9 * kLength;
     const std::vector<int> fixed = nodes_where(mesh, [&](const Eigen::Vector2d& x) { return std::abs(x(0)) < tol; });
@@ -53,7 +53,7 @@ double fe_tip_deflection(const Cantilever& beam, int k) {
         const Eigen::Vector3d s = beam.stress(x);
         return Eigen::Vector2d(s(0) * n(0) + s(2) * n(1), s(2) * n(0) + s(1) * n(1));
     });
-    const Eigen::VectorXd u = test::solve_static(assemble_stiffness(mesh, material), map, f);
+    const Eigen::VectorXd u = fe_test::solve_static(assemble_stiffness(mesh, material), map, f);
     const std::vector<int> tip = nodes_where(mesh, [&](const Eigen::Vector2d& x) {
         return (x - Eigen::Vector2d(kLength, 0.0)).norm() < tol;
     });

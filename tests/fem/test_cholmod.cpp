@@ -14,7 +14,7 @@ namespace {
 
 // Clamped-left rectangle (about 100 free dofs) and its reduced stiffness.
 Eigen::SparseMatrix<double> small_model(Eigen::SparseMatrix<double>* full = nullptr) {
-    const Mesh mesh = test::rectangle_mesh(0, 6, 0, 2, 3, 2);
+    const Mesh mesh = fe_test::rectangle_mesh(0, 6, 0, 2, 3, 2);
     const Eigen::SparseMatrix<double> k = assemble_stiffness(mesh, {206000.0, 0.3});
     if (full != nullptr) *full = k;
     const DofMap map(mesh.dof_count(),
@@ -42,7 +42,7 @@ TEST_CASE("CHOLMOD solve equals a dense LLT solve", "[fem][cross-check]") {
 
 TEST_CASE("CHOLMOD with the node-compressed METIS ordering equals Eigen's sparse LDLT", "[fem][cross-check]") {
     // Above 4000 dofs CholmodFactor orders a compressed graph itself; check that path too.
-    const Mesh mesh = test::rectangle_mesh(0, 45, 0, 12, 45, 12);
+    const Mesh mesh = fe_test::rectangle_mesh(0, 45, 0, 12, 45, 12);
     const DofMap map(mesh.dof_count(),
                      clamp_nodes(nodes_where(mesh, [](const Eigen::Vector2d& x) { return x(0) < 1e-9; })));
     const Eigen::SparseMatrix<double> k = assemble_stiffness(mesh, {206000.0, 0.3}, map);
@@ -89,7 +89,7 @@ TEST_CASE("An unconstrained stiffness is reported singular", "[fem][extreme]") {
     REQUIRE_THROWS_AS(CholmodFactor(full), gearopt::NumericalError);
     // A larger body with one clamped node keeps a free rotation; rounding leaves tiny positive
     // pivots there, which the pivot-ratio test catches.
-    const Mesh mesh = test::rectangle_mesh(0, 30, 0, 10, 30, 10);
+    const Mesh mesh = fe_test::rectangle_mesh(0, 30, 0, 10, 30, 10);
     const Eigen::SparseMatrix<double> k = assemble_stiffness(mesh, {206000.0, 0.3});
     const DofMap one_node(mesh.dof_count(), clamp_nodes({0}));
     REQUIRE_THROWS_WITH(CholmodFactor(one_node.reduce_matrix(k)), Catch::Contains("singular") || Catch::Contains("not positive"));

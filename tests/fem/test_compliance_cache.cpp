@@ -56,7 +56,7 @@ void overwrite_byte(const std::filesystem::path& file, std::streamoff from_end) 
 }  // namespace
 
 TEST_CASE("compliance cache: an entry round-trips bit for bit at its stated size", "[fem][cache][exact]") {
-    const test::TempDir tmp;
+    const gearopt::test::TempDir tmp;
     const auto file = fem::compliance_cache_file(tmp.path.string(), kKey);
     const fem::FlankCompliance c = synthetic();
     REQUIRE(fem::store_compliance_entry(file, kKey, c).empty());
@@ -86,7 +86,7 @@ TEST_CASE("compliance cache: an entry round-trips bit for bit at its stated size
 
 TEST_CASE("compliance cache: a missing entry is a miss, anything else at its path is invalid",
           "[fem][cache][input]") {
-    const test::TempDir tmp;
+    const gearopt::test::TempDir tmp;
     const auto file = fem::compliance_cache_file(tmp.path.string(), kKey);
     fem::FlankCompliance out;
     CHECK(load(file, out).status == fem::CacheLookup::missing);
@@ -137,7 +137,7 @@ TEST_CASE("compliance cache: a missing entry is a miss, anything else at its pat
 }
 
 TEST_CASE("compliance cache: a folder that cannot be created or written is refused", "[fem][cache][input]") {
-    const test::TempDir tmp;
+    const gearopt::test::TempDir tmp;
     CHECK(fem::usable_cache_dir((tmp.path / "new" / "sub").string()));
     CHECK(std::filesystem::is_directory(tmp.path / "new" / "sub"));
     const std::string file = tmp.write("a-file", "x");
@@ -155,15 +155,15 @@ TEST_CASE("compliance cache: a folder that cannot be created or written is refus
 
 namespace {
 /// The paper pair on a coarse FE mesh (a quick compliance), as a config file in `tmp`.
-std::string coarse_paper_config(const test::TempDir& tmp) {
-    return tmp.write("coarse.toml", test::read_file(test::source_path("configs/paper_case_a.toml")) +
+std::string coarse_paper_config(const gearopt::test::TempDir& tmp) {
+    return tmp.write("coarse.toml", gearopt::test::read_file(gearopt::test::source_path("configs/paper_case_a.toml")) +
                                         "\n[fem]\nrefinement = 0.3\n\n[contact]\npositions = 16\n");
 }
 }  // namespace
 
 TEST_CASE("compliance cache through gearopt: two processes write one cache at once; a broken entry is "
           "rebuilt with a warning; an unusable folder warns once", "[fem][cache][cli][slow]") {
-    const test::TempDir tmp;
+    const gearopt::test::TempDir tmp;
     const std::string config = coarse_paper_config(tmp);
     const std::string cache = (tmp.path / "cache").string();
     const std::string bin = GEAROPT_BINARY;
@@ -185,7 +185,7 @@ TEST_CASE("compliance cache through gearopt: two processes write one cache at on
     const auto run = [&](const std::string& out, std::string& text) {
         const std::string cmd = ste(out) + " >'" + (tmp.path / "run.log").string() + "' 2>&1";
         const int status = std::system(cmd.c_str());
-        text = test::read_file((tmp.path / "run.log").string());
+        text = gearopt::test::read_file((tmp.path / "run.log").string());
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     };
     REQUIRE(run("d", log) == 0);
@@ -210,7 +210,7 @@ TEST_CASE("compliance cache through gearopt: two processes write one cache at on
     const std::string cmd = "GEAROPT_CACHE_DIR='" + blocked + "' " + bin + " ste '" + config + "' --out '" +
                             (tmp.path / "g").string() + "' >'" + (tmp.path / "g.log").string() + "' 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
-    log = test::read_file((tmp.path / "g.log").string());
+    log = gearopt::test::read_file((tmp.path / "g.log").string());
     CHECK_THAT(log, Contains("running without the cache"));
     CHECK(log.find("running without the cache") == log.rfind("running without the cache"));
 }

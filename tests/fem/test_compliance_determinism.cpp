@@ -26,7 +26,7 @@ fem::GearMeshSettings coarse_mesh() {
 /// Both gears computed from scratch into an empty cache folder (the writes are part of what runs
 /// alongside the other gear's ordering), one after the other or in two threads.
 PairCompliance build(const PairGeometry& g, bool parallel) {
-    const test::TempDir cache;
+    const gearopt::test::TempDir cache;
     const std::optional<std::string> dir = cache.path.string();
     PairCompliance out;
     const fem::ComplianceSettings s;
@@ -62,14 +62,14 @@ void require_identical(const fem::FlankCompliance& a, const fem::FlankCompliance
 }  // namespace
 
 TEST_CASE("flank compliance: both gears rebuilt in parallel twice give the same bits", "[fem][compliance][exact]") {
-    const io::Case c = io::load_case(test::source_path("configs/paper_case_a.toml"));
+    const io::Case c = io::load_case(gearopt::test::source_path("configs/paper_case_a.toml"));
     const PairCompliance first = build(c.geometry, true), second = build(c.geometry, true);
     require_identical(first.pinion, second.pinion);
     require_identical(first.gear, second.gear);
 }
 
 TEST_CASE("flank compliance: serial and parallel builds give the same bits", "[fem][compliance][exact]") {
-    const io::Case c = io::load_case(test::source_path("configs/paper_case_a.toml"));
+    const io::Case c = io::load_case(gearopt::test::source_path("configs/paper_case_a.toml"));
     const PairCompliance serial = build(c.geometry, false), parallel = build(c.geometry, true);
     require_identical(serial.pinion, parallel.pinion);
     require_identical(serial.gear, parallel.gear);

@@ -102,7 +102,7 @@ TEST_CASE("Patch test: a linear field on a distorted curved mesh is reproduced e
     const std::vector<int> boundary = edge_nodes(boundary_edges(mesh));
     const DofMap map(mesh.dof_count(), prescribe_nodes(mesh, boundary, exact));
     const Eigen::SparseMatrix<double> k = assemble_stiffness(mesh, kSteel);
-    const Eigen::VectorXd u = test::solve_static(k, map, Eigen::VectorXd::Zero(mesh.dof_count()));
+    const Eigen::VectorXd u = fe_test::solve_static(k, map, Eigen::VectorXd::Zero(mesh.dof_count()));
 
     double max_u = 0.0, max_error = 0.0;
     int interior = 0;
@@ -133,7 +133,7 @@ TEST_CASE("Patch test: a linear field on a distorted curved mesh is reproduced e
 }
 
 TEST_CASE("An inverted element is reported by index", "[fem][extreme]") {
-    Mesh mesh = test::rectangle_mesh(0, 4, 0, 1, 4, 1);
+    Mesh mesh = fe_test::rectangle_mesh(0, 4, 0, 1, 4, 1);
     std::swap(mesh.elements[2][1], mesh.elements[2][0]);  // corner swap folds element 2
     std::swap(mesh.elements[2][3], mesh.elements[2][2]);
     std::swap(mesh.elements[2][5], mesh.elements[2][7]);

@@ -11,7 +11,7 @@ using namespace gearopt::fem;
 
 TEST_CASE("Point location finds the element and reproduces a quadratic field exactly", "[fem][exact]") {
     // Parallelogram mesh (affine map of a 5 × 3 grid of unit squares): Q9 contains all quadratics.
-    Mesh mesh = test::rectangle_mesh(0.0, 5.0, 0.0, 3.0, 5, 3);
+    Mesh mesh = fe_test::rectangle_mesh(0.0, 5.0, 0.0, 3.0, 5, 3);
     Eigen::Matrix2d a;
     a << 2.0, 0.7, 0.3, 1.5;
     const Eigen::Vector2d shift(-4.0, 1.0);
@@ -41,7 +41,7 @@ TEST_CASE("Point location finds the element and reproduces a quadratic field exa
 TEST_CASE("Point location in a curved annulus mesh inverts the element map", "[fem][exact]") {
     const double r1 = 20.0, r2 = 50.0;
     const int sectors = 4, nx = 6, ny = 3;
-    const Mesh mesh = test::annulus_mesh(r1, r2, sectors, nx, ny);
+    const Mesh mesh = fe_test::annulus_mesh(r1, r2, sectors, nx, ny);
     const PointLocator locator(mesh);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> frac(0.2, 0.8);
@@ -62,7 +62,7 @@ TEST_CASE("Point location in a curved annulus mesh inverts the element map", "[f
 }
 
 TEST_CASE("Points outside the mesh are an input error", "[fem][extreme]") {
-    const Mesh mesh = test::annulus_mesh(20.0, 50.0, 4, 4, 2);
+    const Mesh mesh = fe_test::annulus_mesh(20.0, 50.0, 4, 4, 2);
     const PointLocator locator(mesh);
     REQUIRE_THROWS_AS(locator.locate({0.0, 0.0}), gearopt::InputError);      // in the bore
     REQUIRE_THROWS_AS(locator.locate({10.0, 15.0}), gearopt::InputError);    // in the bore, r = 18
@@ -74,7 +74,7 @@ TEST_CASE("Points outside the mesh are an input error", "[fem][extreme]") {
 
 TEST_CASE("Consistent traction load: total force and moment exact for a quadratic traction", "[fem][exact]") {
     // Top edge y = 2 of [0, 6] × [0, 2]; traction t = (x², 1 + x) [MPa].
-    const Mesh mesh = test::rectangle_mesh(0.0, 6.0, 0.0, 2.0, 3, 2);
+    const Mesh mesh = fe_test::rectangle_mesh(0.0, 6.0, 0.0, 2.0, 3, 2);
     const auto top = edges_where(mesh, boundary_edges(mesh), [](const Eigen::Vector2d& x) { return x(1) > 2.0 - 1e-9; });
     REQUIRE(top.size() == 3);
     Eigen::Vector2d seen_normal = Eigen::Vector2d::Zero();
@@ -96,7 +96,7 @@ TEST_CASE("Consistent traction load: total force and moment exact for a quadrati
 }
 
 TEST_CASE("Consistent point load carries the force and its moment", "[fem][exact]") {
-    const Mesh mesh = test::annulus_mesh(20.0, 50.0, 4, 4, 2);
+    const Mesh mesh = fe_test::annulus_mesh(20.0, 50.0, 4, 4, 2);
     const PointLocator locator(mesh);
     const Eigen::Vector2d p(31.0, 17.0), force(-120.0, 45.0);
     const Eigen::VectorXd f = point_load(mesh, locator.locate(p), force);
@@ -112,7 +112,7 @@ TEST_CASE("Consistent point load carries the force and its moment", "[fem][exact
 }
 
 TEST_CASE("DofMap: reduction and expansion round-trip, conflicts rejected", "[fem][exact]") {
-    const Mesh mesh = test::rectangle_mesh(0.0, 2.0, 0.0, 1.0, 2, 1);
+    const Mesh mesh = fe_test::rectangle_mesh(0.0, 2.0, 0.0, 1.0, 2, 1);
     const DofMap map(mesh.dof_count(), {{0, 0.5}, {3, -1.0}, {0, 0.5}});
     REQUIRE(map.free_size() == mesh.dof_count() - 2);
     REQUIRE(map.free_index(0) == -1);
@@ -132,7 +132,7 @@ TEST_CASE("DofMap: reduction and expansion round-trip, conflicts rejected", "[fe
 }
 
 TEST_CASE("Direct assembly of K_ff equals the reduction of the full K", "[fem][exact]") {
-    const Mesh mesh = test::annulus_mesh(20.0, 50.0, 3, 3, 2);
+    const Mesh mesh = fe_test::annulus_mesh(20.0, 50.0, 3, 3, 2);
     const PlaneStrainMaterial steel{206000.0, 0.3};
     // Clamped bore plus rollers (x only) on part of the rim: nodes with one free component.
     std::vector<PrescribedDof> fixed = clamp_nodes(nodes_where(mesh, [](const Eigen::Vector2d& x) { return x.norm() < 20.0 + 1e-9; }));

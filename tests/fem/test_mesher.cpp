@@ -10,7 +10,7 @@ TEST_CASE("A Coons block of an annulus sector puts every node on the polar map",
     // For arcs and radial lines the Coons patch is exactly x = r(t) e(theta(s)).
     const double r1 = 20.0, r2 = 50.0, a = 0.3, b = 1.4;
     const int nx = 6, ny = 4;
-    const Mesh mesh = mesh_block(test::annulus_sector(r1, r2, a, b, nx, ny));
+    const Mesh mesh = mesh_block(fe_test::annulus_sector(r1, r2, a, b, nx, ny));
     REQUIRE(mesh.node_count() == (2 * nx + 1) * (2 * ny + 1));
     REQUIRE(mesh.element_count() == nx * ny);
     double max_error = 0.0;
@@ -32,7 +32,7 @@ TEST_CASE("The meshed annulus-sector area converges to the exact area at O(h^4)"
     const double exact = 0.5 * (b - a) * (r2 * r2 - r1 * r1);
     std::vector<double> errors;
     for (int nx : {4, 8, 16}) {
-        const double area = mesh_area(mesh_block(test::annulus_sector(r1, r2, a, b, nx, 2)));
+        const double area = mesh_area(mesh_block(fe_test::annulus_sector(r1, r2, a, b, nx, 2)));
         errors.push_back(std::abs(area - exact) / exact);
     }
     for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
@@ -47,7 +47,7 @@ TEST_CASE("The meshed annulus-sector area converges to the exact area at O(h^4)"
 }
 
 TEST_CASE("Geometric grading refines towards one side", "[fem][exact]") {
-    BlockSpec spec = test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 10);
+    BlockSpec spec = fe_test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 10);
     spec.grading_t = geometric_grading(0.1);  // last radial element 1/10 of the first
     const Mesh mesh = mesh_block(spec);
     const int ps = 2 * 2 + 1;
@@ -60,20 +60,20 @@ TEST_CASE("Geometric grading refines towards one side", "[fem][exact]") {
 }
 
 TEST_CASE("Invalid blocks are rejected with the rule", "[fem][extreme]") {
-    BlockSpec spec = test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2);
+    BlockSpec spec = fe_test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2);
     spec.nx = 0;
     REQUIRE_THROWS_WITH(mesh_block(spec), Catch::Contains("nx"));
-    spec = test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2);
+    spec = fe_test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2);
     spec.right = line_curve({30.0, 0.0}, {50.0, 1.0});
     REQUIRE_THROWS_WITH(mesh_block(spec), Catch::Contains("corner mismatch"));
-    spec = test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2);
+    spec = fe_test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2);
     spec.nx = 4;
     spec.grading_s = [](double u) { return u + 0.6 * std::sin(2.0 * pi * u); };  // f(1/4) > f(1/2)
     REQUIRE_THROWS_AS(mesh_block(spec), gearopt::InputError);
 }
 
 TEST_CASE("A clockwise block is numbered counter-clockwise", "[fem][exact]") {
-    BlockSpec spec = test::annulus_sector(20.0, 50.0, 0.2, 0.9, 3, 2);
+    BlockSpec spec = fe_test::annulus_sector(20.0, 50.0, 0.2, 0.9, 3, 2);
     std::swap(spec.bottom, spec.left);  // transposed parameters: clockwise orientation
     std::swap(spec.top, spec.right);
     std::swap(spec.nx, spec.ny);
@@ -86,7 +86,7 @@ TEST_CASE("Welded annulus blocks: no duplicate nodes, conforming, exact count", 
     const int sectors = 4, nx = 3, ny = 2;
     std::vector<Mesh> blocks;
     for (int k = 0; k < sectors; ++k)
-        blocks.push_back(mesh_block(test::annulus_sector(20.0, 50.0, pi / 2 * k, pi / 2 * (k + 1), nx, ny)));
+        blocks.push_back(mesh_block(fe_test::annulus_sector(20.0, 50.0, pi / 2 * k, pi / 2 * (k + 1), nx, ny)));
     const WeldedMesh welded = weld_meshes(blocks);
     const Mesh& mesh = welded.mesh;
     REQUIRE(mesh.node_count() == sectors * (2 * nx + 1) * (2 * ny + 1) - sectors * (2 * ny + 1));
@@ -124,7 +124,7 @@ TEST_CASE("A welded mesh is one body: clamping one block holds the others", "[fe
     // If the weld had missed the interface, the unclamped blocks would be free and K_ff singular.
     std::vector<Mesh> blocks;
     for (int k = 0; k < 3; ++k)
-        blocks.push_back(mesh_block(test::annulus_sector(20.0, 50.0, 0.5 * k, 0.5 * (k + 1), 2, 2)));
+        blocks.push_back(mesh_block(fe_test::annulus_sector(20.0, 50.0, 0.5 * k, 0.5 * (k + 1), 2, 2)));
     const Mesh mesh = weld_meshes(blocks).mesh;
     const DofMap map(mesh.dof_count(), clamp_nodes(nodes_where(mesh, [](const Eigen::Vector2d& x) {
                          return std::abs(x(1)) < 1e-9;  // the radial edge at theta = 0
@@ -150,8 +150,8 @@ TEST_CASE("A welded mesh is one body: clamping one block holds the others", "[fe
 }
 
 TEST_CASE("A non-matching interface shows as interior boundary edges", "[fem][extreme]") {
-    std::vector<Mesh> blocks = {mesh_block(test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2)),
-                                mesh_block(test::annulus_sector(20.0, 50.0, 0.5, 1.0, 2, 4))};
+    std::vector<Mesh> blocks = {mesh_block(fe_test::annulus_sector(20.0, 50.0, 0.0, 0.5, 2, 2)),
+                                mesh_block(fe_test::annulus_sector(20.0, 50.0, 0.5, 1.0, 2, 4))};
     const Mesh mesh = weld_meshes(blocks).mesh;
     // 4 + 4 on the arcs, 2 + 4 on the outer radial lines, plus 2 + 4 along the hanging interface.
     REQUIRE(boundary_edges(mesh).size() == 8 + 6 + 6);
