@@ -141,10 +141,10 @@ Command register_dynamics(CLI::App& app) {
     sub->add_option("config", o->config, "case file (TOML)")->required();
     sub->add_option("--relief", o->relief,
                     "relief of the baseline design instead of the config's: a TOML file with a [relief] table, or "
-                    "the result.json of gearopt optimize");
+                    "the result.json of gearopt optimize for this config's gear pair (another pair is refused, exit 2)");
     sub->add_option("--compare", o->compare,
-                    "a second design on the same axes (\"compare\"): the result.json of gearopt optimize, or a TOML "
-                    "file with a [relief] table");
+                    "a second design on the same axes (\"compare\"): the result.json of gearopt optimize for this "
+                    "config's gear pair (another pair is refused, exit 2), or a TOML file with a [relief] table");
     sub->add_option("--sweep", o->sweep,
                     "direction of the frequency sweep: backward (decreasing omega_m/omega_n, the paper's; default), "
                     "forward, or both");

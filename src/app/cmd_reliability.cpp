@@ -243,7 +243,10 @@ Command register_reliability(CLI::App& app) {
     auto o = std::make_shared<ReliabilityOptions>();
     auto* sub = app.add_subcommand("reliability",
                                    "Monte Carlo of an optimum under manufacturing errors of the 8 relief parameters (paper Table 6)");
-    sub->add_option("result", o->result, "result.json of gearopt optimize")->required();
+    sub->add_option("result", o->result,
+                    "result.json of gearopt optimize; its recorded geometry must be that of the config's gear pair "
+                    "(another pair is refused, exit 2, naming the differing quantity)")
+        ->required();
     sub->add_option("--config", o->config, "case file of the gear pair (default: the config recorded in the result)");
     sub->add_option("--samples", o->samples, "Monte Carlo samples (>= 2; default 100)");
     sub->add_option("--tol-mag-um", o->tol_mag_um, "+- tolerance of each relief magnitude [um] (default 1)");

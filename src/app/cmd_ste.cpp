@@ -118,7 +118,7 @@ Command register_ste(CLI::App& app) {
     sub->add_option("config", o->config, "case file (TOML)")->required();
     sub->add_option("--relief", o->relief,
                     "relief to analyse instead of the config's: a TOML file with a [relief] table, or the "
-                    "result.json of gearopt optimize");
+                    "result.json of gearopt optimize for this config's gear pair (one of another pair is refused, exit 2)");
     sub->add_option("--positions", o->positions, "mesh positions over one base pitch (default: [contact] positions, 64); the samples of the mean, the harmonics and ste.csv");
     sub->add_option("--torque-Nmm", o->torque, "pinion torque instead of the config's [N mm]");
     sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");

@@ -20,13 +20,14 @@ int g_pipe[2] = {-1, -1};
 volatile std::sig_atomic_t g_signal = 0;
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
+// Never destroyed: the helper thread may still use them while the process exits.
 std::mutex& registry_mutex() {
-    static std::mutex m;
-    return m;
+    static auto* m = new std::mutex;
+    return *m;
 }
 std::vector<std::filesystem::path>& registry() {
-    static std::vector<std::filesystem::path> r;
-    return r;
+    static auto* r = new std::vector<std::filesystem::path>;
+    return *r;
 }
 
 extern "C" void on_signal(int sig) {
