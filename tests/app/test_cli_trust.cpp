@@ -123,7 +123,7 @@ TEST_CASE("exit codes: usage errors 1, --help and --version 0", "[app][cli][inpu
     CHECK(entries_starting(tmp.path, "") == std::vector<std::string>{"run.log"});  // nothing written
 }
 
-TEST_CASE("--out: a trailing slash names the folder, every problem is found before the computation", "[app][cli][input]") {
+TEST_CASE("the output folder: a trailing slash names it, every --out problem is found before the computation", "[app][cli][input]") {
     test::TempDir tmp;
     const std::string cfg = cheap_case(tmp);
     std::string out;
