@@ -95,7 +95,9 @@ struct StageTimes {
     double total() const { return mesh + assembly + factorization + loads + solve + readings; }
 };
 
-std::pair<StageTimes, StageTimes> time_stages(const GearGeometry& g, const fem::GearMeshSettings& ms, const fem::ComplianceSettings& s) {
+std::pair<StageTimes, StageTimes> time_stages(const GearGeometry& g, const fem::GearMeshSettings& ms,
+                                              const fem::ComplianceSettings& settings) {
+    const fem::ComplianceSettings s = settings.resolved(g.m);
     StageTimes t, u;  // wall, process CPU
     auto t0 = Clock::now();
     double c0 = process_cpu();
@@ -123,7 +125,7 @@ std::pair<StageTimes, StageTimes> time_stages(const GearGeometry& g, const fem::
     c0 = process_cpu();
     const int n = s.samples;
     const double xi_form = g.roll_angle(g.r_form), xi_tip = g.roll_angle(g.ra);
-    const double xi_lo = std::sqrt(xi_form * xi_form + 2.0 * s.load_half_width_mm / g.rb);
+    const double xi_lo = std::sqrt(xi_form * xi_form + 2.0 * *s.load_half_width_mm / g.rb);
     std::vector<double> roll(n);
     for (int i = 0; i < n; ++i) roll[i] = std::sqrt(xi_lo * xi_lo + (xi_tip * xi_tip - xi_lo * xi_lo) * i / (n - 1.0));
     const auto on_flank = [&g](const Eigen::Vector2d& p) {
@@ -134,7 +136,7 @@ std::pair<StageTimes, StageTimes> time_stages(const GearGeometry& g, const fem::
     const auto flank_edges = fem::edges_where(mesh, fem::boundary_edges(mesh), on_flank);
     Eigen::MatrixXd F = Eigen::MatrixXd::Zero(mesh.dof_count(), n + 2);
     std::vector<Eigen::Vector2d> points(n), normals(n);
-    const double a = s.load_half_width_mm;
+    const double a = *s.load_half_width_mm;
     for (int j = 0; j < n; ++j) {
         const double R = g.radius_at_roll(roll[j]);
         points[j] = g.involute_point(R);
@@ -171,7 +173,7 @@ std::pair<StageTimes, StageTimes> time_stages(const GearGeometry& g, const fem::
     for (int k = -s.max_offset; k <= s.max_offset; ++k) {
         std::vector<fem::PointWeights> w(n);
         for (int i = 0; i < n; ++i)
-            w[i] = locator.locate(fem::to_tooth(points[i] - s.reference_depth_mm * normals[i], k, g.z));
+            w[i] = locator.locate(fem::to_tooth(points[i] - *s.reference_depth_mm * normals[i], k, g.z));
         for (int j = 0; j < n + 2; ++j)
             for (int i = 0; i < n; ++i) sink += fem::interpolate(w[i], U.col(j)).x();
     }
@@ -219,7 +221,7 @@ int main(int argc, char** argv) {
     std::printf("machine: %u hardware threads (nproc); FE mesh: teeth=%d (0 = whole gear), refinement %.2f; "
                 "%d flank samples, depth %.2f mm; %d positions\n",
                 std::thread::hardware_concurrency(), base.mesh.teeth, base.mesh.refinement, base.compliance.samples,
-                base.compliance.reference_depth_mm, base.contact.positions);
+                *base.compliance.resolved(g.pinion.m).reference_depth_mm, base.contact.positions);
     const ReliefDesign none = c.relief, strong = test::strong_relief(g, 25.0);
 
     // ---- (a) ------------------------------------------------------------------------------------
@@ -540,7 +542,7 @@ int main(int argc, char** argv) {
     // ---- (f) ------------------------------------------------------------------------------------
     if (want('f')) {
         std::printf("\n(f) pinion: sector models against the whole gear (pitch point, depth %.1f mm)\n",
-                base.compliance.reference_depth_mm);
+                *base.compliance.resolved(g.pinion.m).reference_depth_mm);
         const std::optional<std::string> cache = base.cache_dir;
         const double xi = g.C / g.pinion.rb;
         struct Figures {

@@ -80,7 +80,7 @@ int run_dynamics(const DynamicsOptions& o) {
             "the rule: torque > 0 for the dynamic check (the preload keeps the flanks in contact)");
     contact::EvaluatorSettings evs = io::read_evaluator_settings(c.config);
     evs.contact.positions = s.samples;
-    evs.contact.validate("--samples");
+    evs.contact.validate("--samples", c.geometry.pinion.m);
     if (o.no_cache) evs.use_cache = false;
     const ReliefDesign baseline = o.relief ? io::load_relief_file(*o.relief, c.geometry) : c.relief;
     std::optional<ReliefDesign> compare;

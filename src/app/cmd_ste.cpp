@@ -32,7 +32,7 @@ int run_ste(const SteOptions& o) {
     contact::EvaluatorSettings settings = io::read_evaluator_settings(c.config);
     if (o.positions) {
         settings.contact.positions = *o.positions;
-        settings.contact.validate("--positions");
+        settings.contact.validate("--positions", c.geometry.pinion.m);
     }
     if (o.no_cache) settings.use_cache = false;
     const double torque = o.torque ? *o.torque : c.config.pair.torque_Nmm;

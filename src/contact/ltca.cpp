@@ -11,6 +11,7 @@
 #include <dlfcn.h>
 #include <cmath>
 #include <exception>
+#include <sstream>
 #include <thread>
 #include <numbers>
 #include <optional>
@@ -72,18 +73,30 @@ const char* to_string(ContactKind k) {
     return "?";
 }
 
-void ContactSettings::validate(const std::string& where) const {
+ContactSettings ContactSettings::resolved(double module_mm) const {
+    ContactSettings r = *this;
+    if (!r.tip_edge_radius_mm) r.tip_edge_radius_mm = module_mm / kTipEdgeRadiusModules;
+    if (!r.max_rigid_gap_mm) r.max_rigid_gap_mm = module_mm / kMaxRigidGapModules;
+    return r;
+}
+
+void ContactSettings::validate(const std::string& where, double module_mm) const {
     require(positions >= 8 && positions <= 4096, where, "contact.positions", positions, "the rule: 8 <= positions <= 4096");
-    require(tip_edge_radius_mm > 0 && tip_edge_radius_mm <= 5, where, "contact.tip_edge_radius_mm", tip_edge_radius_mm,
-            "the rule: 0 < radius <= 5 mm");
-    require(max_rigid_gap_mm > 0 && max_rigid_gap_mm <= 5, where, "contact.max_rigid_gap_mm", max_rigid_gap_mm,
-            "the rule: 0 < gap <= 5 mm");
+    std::ostringstream m;
+    m << " (module " << module_mm << " mm)";
+    if (tip_edge_radius_mm)
+        require(*tip_edge_radius_mm > 0 && *tip_edge_radius_mm <= 5 * module_mm / 3, where, "contact.tip_edge_radius_mm",
+                *tip_edge_radius_mm, "the rule: 0 < radius <= 5/3 module" + m.str());
+    if (max_rigid_gap_mm)
+        require(*max_rigid_gap_mm > 0 && *max_rigid_gap_mm <= 5 * module_mm / 3, where, "contact.max_rigid_gap_mm",
+                *max_rigid_gap_mm, "the rule: 0 < gap <= 5/3 module" + m.str());
 }
 
 MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::FlankCompliance gear,
                      const ContactSettings& settings)
-    : geometry_(g), c1_(std::move(pinion)), c2_(std::move(gear)), settings_(settings) {
-    settings.validate("contact settings");
+    : geometry_(g), c1_(std::move(pinion)), c2_(std::move(gear)), settings_(settings.resolved(g.pinion.m)),
+      length_scale_(g.pinion.m / 3.0) {
+    settings.validate("contact settings", g.pinion.m);
     const GearGeometry &g1 = g.pinion, &g2 = g.gear;
     frame_.u = {std::cos(g.alpha_w), std::sin(g.alpha_w)};
     frame_.T1 = g1.rb * Eigen::Vector2d(-std::sin(g.alpha_w), std::cos(g.alpha_w));
@@ -99,11 +112,12 @@ MeshModel::MeshModel(const PairGeometry& g, fem::FlankCompliance pinion, fem::Fl
     positions_.reserve(N);
     for (int i = 0; i < N; ++i) positions_.push_back(position_at(g.A + g.p_b * i / N, Limit::right));
     const double frac = std::fmod(g.E - g.A, g.p_b);
-    if (frac > kProfileEndTolerance && g.p_b - frac > kProfileEndTolerance) {
+    const double end_tol = profile_end_tolerance();
+    if (frac > end_tol && g.p_b - frac > end_tol) {
         L0_E_ = g.A + frac;
         profile_ends_.push_back({position_at(L0_E_, Limit::left), Limit::left, 0});
         const bool sampled = std::any_of(positions_.begin(), positions_.end(), [&](const MeshPosition& p) {
-            return std::abs(p.L0 - L0_E_) <= kProfileEndTolerance;
+            return std::abs(p.L0 - L0_E_) <= end_tol;
         });
         if (!sampled) profile_ends_.push_back({position_at(L0_E_, Limit::right), Limit::right, 1});
     }
@@ -117,10 +131,10 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
     const double rb1 = g1.rb, rb2 = g2.rb;
     const Eigen::Vector2d &u = frame_.u, &T1 = frame_.T1, &O2 = frame_.O2;
     const double b = frame_.b, xi_tip1 = frame_.xi_tip1, xi_tip2 = frame_.xi_tip2;
-    constexpr double end_tol = kProfileEndTolerance;
+    const double end_tol = profile_end_tolerance();
 
     auto place = [&](double L) -> std::optional<Placement> {
-        if (L <= 1e-9 || g.T1T2 - L <= 1e-9) return std::nullopt;
+        if (L <= end_tol || g.T1T2 - L <= end_tol) return std::nullopt;
         Placement p;
         p.X = T1 + L * u;
         p.psi1 = polar_angle(p.X) - g1.involute_half_angle(p.X.norm());
@@ -168,7 +182,7 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
             const Eigen::Vector2d n1tip = rot_cw(frame_.tip_normal1, pl->psi1);
             c.tip_relief_factor = -n1tip.dot(N2);
             c.point = Xc;
-            c.hertz = hertz(settings_.tip_edge_radius_mm, rb2 * foot->roll);
+            c.hertz = hertz(*settings_.tip_edge_radius_mm, rb2 * foot->roll);
         } else {
             // Approach: the gear tip corner against the pinion flank.
             const Eigen::Vector2d Xg = O2 - rot_cw(frame_.tip2, pl->psi2);  // global
@@ -184,9 +198,9 @@ MeshPosition MeshModel::position_at(double L0, Limit limit) const {
             const Eigen::Vector2d n2tip = -rot_cw(frame_.tip_normal2, pl->psi2);
             c.tip_relief_factor = -n2tip.dot(n1);
             c.point = Xg;
-            c.hertz = hertz(rb1 * foot->roll, settings_.tip_edge_radius_mm);
+            c.hertz = hertz(rb1 * foot->roll, *settings_.tip_edge_radius_mm);
         }
-        if (c.rigid_gap > settings_.max_rigid_gap_mm) continue;
+        if (c.rigid_gap > *settings_.max_rigid_gap_mm) continue;
         if (!(c.c > 0)) throw NumericalError("LTCA: non-positive moment arm at L = " + std::to_string(L) + " mm");
         mp.candidates.push_back(c);
     }
@@ -298,7 +312,8 @@ CurveState state_of(const MeshPosition& mp, const LoadSharingResult& r, double W
 class ExtremaLocator {
 public:
     ExtremaLocator(const MeshModel& model, const ReliefDesign& relief, double W, const EvaluateOptions& options)
-        : model_(model), relief_(relief), W_(W), options_(options) {
+        : model_(model), relief_(relief), W_(W), options_(options), end_tol_(model.profile_end_tolerance()),
+          len_(model.length_scale()) {
         // Relief starts: where a contact on the path meets the start of a relief; a linear relief kinks
         // the curve there, a parabolic one (zero slope at its start) jumps its curvature, so no parabola
         // may be fitted across either. Mapped into the cycle [A, A + p_b).
@@ -306,7 +321,7 @@ public:
         auto add_kink = [&](double L, double mag) {
             if (mag == 0 || L < g.A || L > g.E) return;
             const double L0 = g.A + std::fmod(L - g.A, g.p_b);
-            if (L0 - g.A > kEndTol && g.A + g.p_b - L0 > kEndTol) kinks_.push_back(L0);
+            if (L0 - g.A > end_tol_ && g.A + g.p_b - L0 > end_tol_) kinks_.push_back(L0);
         };
         add_kink(relief.pinion.tip_start_roll * g.pinion.rb, relief.pinion.tip_mag_um);
         add_kink(relief.pinion.root_start_roll * g.pinion.rb, relief.pinion.root_mag_um);
@@ -334,7 +349,7 @@ public:
         }
         for (double L0 : kinks_) {
             const bool sampled = std::any_of(states_.begin(), states_.end(),
-                                             [&](const CurveState& s) { return std::abs(s.L0 - L0) <= kEndTol; });
+                                             [&](const CurveState& s) { return std::abs(s.L0 - L0) <= end_tol_; });
             if (sampled) continue;
             const CurveState st = evaluate(L0, Limit::right, model_.segment_of(L0));
             if (st.ok) add(st, CurvePointKind::relief_start);
@@ -367,12 +382,11 @@ public:
     }
 
 private:
-    static constexpr double kEndTol = MeshModel::kProfileEndTolerance;
 
     CurveState evaluate(double L0, Limit limit, int segment) {
         // A point a hair below a segment's upper end (L0_E or A + p_b) still belongs to that segment.
         const PairGeometry& g = model_.geometry();
-        if (model_.segment_of(L0) != segment || L0 > g.A + g.p_b - kEndTol) limit = Limit::left;
+        if (model_.segment_of(L0) != segment || L0 > g.A + g.p_b - end_tol_) limit = Limit::left;
         const MeshPosition mp = model_.position_at(L0, limit);
         const LoadSharingResult r = model_.solve(mp, relief_, W_);
         ++solved_;
@@ -384,7 +398,7 @@ private:
     CurveState place(CurveState st) const {
         st.piece = 0;
         for (double k : kinks_) {
-            if (std::abs(st.L0 - k) <= kEndTol) st.kink = true;
+            if (std::abs(st.L0 - k) <= end_tol_) st.kink = true;
             else if (k < st.L0) ++st.piece;
         }
         return st;
@@ -409,7 +423,7 @@ private:
         // points of one side finds the change quickly where regula falsi across the kink would crawl.
         // Once it does, the next point is set just past the estimate, onto the side still far away, so
         // that the bracket closes to the tolerance in a step or two.
-        const double tol = options_.event_tolerance_mm;
+        const double tol = *options_.event_tolerance_mm;
         auto f = [&](const CurveState& s) { return s.measure[bit]; };
         CurveState lo = a, hi = b;              // lo has pair `bit` in a's state, hi in b's
         std::optional<CurveState> lo2, hi2;     // the previous point on each side
@@ -469,7 +483,7 @@ private:
                 const long k = long(j) + side;
                 if (k < 0 || k >= long(base.size()) || !same_piece(p, base[size_t(k)])) continue;
                 const CurveState& q = base[size_t(k)];
-                if (std::abs(q.L0 - p.L0) < 100 * options_.event_tolerance_mm) continue;
+                if (std::abs(q.L0 - p.L0) < 100 * *options_.event_tolerance_mm) continue;
                 const CurveState r = evaluate(p.L0 + 0.01 * (q.L0 - p.L0), Limit::right, p.segment);
                 if (!r.ok) return;
                 // an exact value either way; kept when it exposes an extreme or a change the samples missed
@@ -498,7 +512,7 @@ private:
             if (a.segment != m.segment || b.segment != m.segment || a.loaded != m.loaded || b.loaded != m.loaded) continue;
             // m inside a smooth piece; a and b in it or at its ends (a start is on the closure of both sides)
             if (m.kink || (!a.kink && a.piece != m.piece) || (!b.kink && b.piece != m.piece)) continue;
-            if (!(m.L0 - a.L0 > kEndTol && b.L0 - m.L0 > kEndTol)) continue;
+            if (!(m.L0 - a.L0 > end_tol_ && b.L0 - m.L0 > end_tol_)) continue;
             const auto v = vertex(a, m, b, y);
             if (v && v->first > a.L0 && v->first < b.L0 && v->second > std::max({y(a), y(m), y(b)}))
                 todo.push_back({a, m, b, v->second});
@@ -524,7 +538,7 @@ private:
                 const auto v = vertex(pts[k - 1], pts[k], pts[k + 1], y);
                 if (!v || !(v->first > pts.front().L0 && v->first < pts.back().L0)) break;
                 const bool close = std::any_of(pts.begin(), pts.end(),
-                                               [&](const CurveState& p) { return std::abs(p.L0 - v->first) < 1e-7; });
+                                               [&](const CurveState& p) { return std::abs(p.L0 - v->first) < 1e-7 * len_; });
                 if (close) break;
                 const double before = y(pts[argmax()]);
                 const CurveState s = evaluate(v->first, Limit::right, br.m.segment);
@@ -539,7 +553,7 @@ private:
                 found = true;
                 // converged: the best no longer improves and the new point is next to it
                 const CurveState& now = pts[argmax()];
-                if (std::abs(y(now) - before) < 1e-10 && std::abs(now.L0 - s.L0) < 1e-4) break;  // [mm]
+                if (std::abs(y(now) - before) < 1e-10 * len_ && std::abs(now.L0 - s.L0) < 1e-4 * len_) break;  // [mm]
             }
             const CurveState& top = pts[argmax()];
             if (found && top.L0 != br.a.L0 && top.L0 != br.m.L0 && top.L0 != br.b.L0) {
@@ -565,7 +579,9 @@ private:
     const MeshModel& model_;
     const ReliefDesign& relief_;
     double W_;
-    const EvaluateOptions& options_;
+    const EvaluateOptions& options_;  ///< event_tolerance_mm resolved
+    const double end_tol_;             ///< MeshModel::profile_end_tolerance()
+    const double len_;                 ///< MeshModel::length_scale(): tolerances below are per 3 mm of module
     std::vector<double> kinks_;  ///< relief starts [L0, mm], sorted
     std::vector<CurveState> states_;
     std::vector<CurvePoint> points_;
@@ -593,15 +609,18 @@ LoadSharingResult MeshModel::solve(const MeshPosition& mp, const ReliefDesign& r
 SteEvaluation MeshModel::evaluate(const ReliefDesign& relief, double torque_Nmm, const EvaluateOptions& options) const {
     if (!(torque_Nmm >= 0) || !std::isfinite(torque_Nmm))
         throw input_error("evaluate", "torque_Nmm", torque_Nmm, "the rule: torque >= 0 and finite");
-    require(options.event_tolerance_mm >= 1e-8 && options.event_tolerance_mm < 0.01 * geometry_.p_b, "evaluate",
-            "event_tolerance_mm", options.event_tolerance_mm, "the rule: 1e-8 mm <= tolerance < p_b / 100");
+    EvaluateOptions resolved = options;
+    if (!resolved.event_tolerance_mm) resolved.event_tolerance_mm = 1e-6 * length_scale_;
+    require(*resolved.event_tolerance_mm >= 1e-8 * length_scale_ && *resolved.event_tolerance_mm < 0.01 * geometry_.p_b,
+            "evaluate", "event_tolerance_mm", *resolved.event_tolerance_mm,
+            "the rule: 1e-8 mm × m/3 <= tolerance < p_b / 100");
     SteEvaluation out;
     out.total_load_N = torque_Nmm / geometry_.pinion.rb;
     const int N = static_cast<int>(positions_.size());
     out.positions.resize(N);
     out.ste_mm.resize(N);
     std::optional<ExtremaLocator> locator;
-    if (options.locate_extrema) locator.emplace(*this, relief, out.total_load_N, options);
+    if (options.locate_extrema) locator.emplace(*this, relief, out.total_load_N, resolved);
     LoadSharingProblem prob;
     prob.total_load = out.total_load_N;
     out.ste_max_mm = -std::numeric_limits<double>::infinity();

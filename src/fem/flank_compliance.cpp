@@ -48,15 +48,37 @@ void cubic_weights(double t, int n, int idx[4], double w[4]) {
     }
 }
 
+std::string fmt_mm(double v) {
+    std::ostringstream o;
+    o.precision(6);
+    o << v;
+    return o.str();
+}
+
+/// "([fem] KEY)" when the user gave the length, "(the default RULE of [fem] KEY)" when it was derived.
+std::string length_origin(const std::optional<double>& given, const char* key, const char* rule) {
+    return given ? std::string("([fem] ") + key + ")" : std::string("(the default ") + rule + " of [fem] " + key + ")";
+}
 }  // namespace
 
-void ComplianceSettings::validate(const std::string& where) const {
-    require(samples >= 8 && samples <= 400, where, "fem.samples", samples, "the rule: 8 <= samples <= 400");
-    require(reference_depth_mm > 0 && reference_depth_mm <= 5, where, "fem.reference_depth_mm", reference_depth_mm,
-            "the rule: 0 < depth <= 5 mm");
-    require(load_half_width_mm > 0 && load_half_width_mm <= 2, where, "fem.load_half_width_mm", load_half_width_mm,
-            "the rule: 0 < a_ref <= 2 mm");
-    require(max_offset >= 1 && max_offset <= 5, where, "fem.max_offset", max_offset, "the rule: 1 <= offset <= 5");
+ComplianceSettings ComplianceSettings::resolved(double module_mm) const {
+    ComplianceSettings r = *this;
+    if (!r.reference_depth_mm) r.reference_depth_mm = module_mm / kDepthModules;
+    if (!r.load_half_width_mm) r.load_half_width_mm = module_mm / kHalfWidthModules;
+    return r;
+}
+
+void ComplianceSettings::validate(const std::string& where, double module_mm) const {
+    require(samples >= 8 && samples <= 400, where, "fem.flank_samples", samples, "the rule: 8 <= flank_samples <= 400");
+    const std::string m = " (module " + fmt_mm(module_mm) + " mm)";
+    if (reference_depth_mm)
+        require(*reference_depth_mm > 0 && *reference_depth_mm <= 5 * module_mm / 3, where, "fem.reference_depth_mm",
+                *reference_depth_mm, "the rule: 0 < depth <= 5/3 module" + m);
+    if (load_half_width_mm)
+        require(*load_half_width_mm > 0 && *load_half_width_mm <= 2 * module_mm / 3, where, "fem.load_half_width_mm",
+                *load_half_width_mm, "the rule: 0 < half-width <= 2/3 module" + m);
+    require(max_offset >= 1 && max_offset <= 5, where, "fem.neighbour_teeth", max_offset,
+            "the rule: 1 <= neighbour_teeth <= 5");
 }
 
 double FlankCompliance::grid_coordinate(double xi) const {
@@ -106,15 +128,16 @@ double FlankCompliance::tip_per_tip(int k, const Eigen::Vector2d& dir_k, const E
     return dir_k.dot(tip_from_tip.at(k + max_offset) * dir_0);
 }
 
-std::string compliance_cache_key(const GearGeometry& g, const GearMeshSettings& m, const ComplianceSettings& s) {
+std::string compliance_cache_key(const GearGeometry& g, const GearMeshSettings& m, const ComplianceSettings& settings) {
+    const ComplianceSettings s = settings.resolved(g.m);
     std::ostringstream k;
     k.precision(17);
     k << "code=" << GEAROPT_COMPLIANCE_CODE_HASH << " solver=" << CholmodFactor::library_version() << " z=" << g.z << " m=" << g.m << " alpha=" << g.alpha << " x=" << g.x << " ra=" << g.ra << " rf=" << g.rf
       << " rin=" << g.r_inner << " h_a0=" << g.h_a0 << " rho=" << g.rho << " s=" << g.s << " E=" << g.E << " nu=" << g.nu
       << " | teeth=" << m.teeth << " across=" << m.across << " flank=" << m.flank << " fillet=" << m.fillet
       << " foot=" << m.foot << " root=" << m.root << " rim=" << m.rim << " grading=" << m.flank_grading
-      << " refinement=" << m.refinement << " | samples=" << s.samples << " depth=" << s.reference_depth_mm
-      << " a_ref=" << s.load_half_width_mm << " offsets=" << s.max_offset;
+      << " refinement=" << m.refinement << " | samples=" << s.samples << " depth=" << *s.reference_depth_mm
+      << " a_ref=" << *s.load_half_width_mm << " offsets=" << s.max_offset;
     return k.str();
 }
 
@@ -126,9 +149,19 @@ std::string default_cache_dir() {
 }
 
 FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSettings& mesh_settings,
-                                         const ComplianceSettings& s, const std::optional<std::string>& cache_dir) {
+                                         const ComplianceSettings& settings, const std::optional<std::string>& cache_dir) {
     const auto t0 = std::chrono::steady_clock::now();
-    s.validate("compliance settings of the " + g.name);
+    settings.validate("compliance settings of the " + g.name, g.m);
+    const ComplianceSettings s = settings.resolved(g.m);
+    const double depth = *s.reference_depth_mm, a = *s.load_half_width_mm;
+    // A reference point outside the mesh: the depth does not fit this tooth (say which input set it).
+    const auto locate_reference = [&](const PointLocator& locator, const Eigen::Vector2d& p, const auto& what) {
+        if (auto w = locator.try_locate(p)) return *w;
+        throw InputError("compliance settings of the " + g.name + ": the FE reference point " + fmt_mm(depth) +
+                         " mm under " + what() + " lies outside the tooth " +
+                         length_origin(settings.reference_depth_mm, "reference_depth_mm", "m/3") +
+                         "; give a smaller [fem] reference_depth_mm (module " + fmt_mm(g.m) + " mm)");
+    };
     const std::string key = compliance_cache_key(g, mesh_settings, s);
     FlankCompliance c;
     c.gear_name = g.name;
@@ -149,18 +182,18 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     const GearBody body = build_gear_body(g, mesh_settings);
     const Mesh& mesh = body.mesh;
     const int half = (body.teeth - 1) / 2;
-    require(s.max_offset <= half, "compliance settings of the " + g.name, "fem.max_offset", s.max_offset,
-            "the rule: at most (teeth − 1)/2 = " + std::to_string(half) + " neighbours are modelled");
+    require(s.max_offset <= half, "compliance settings of the " + g.name, "fem.neighbour_teeth", s.max_offset,
+            "the rule: at most ([fem] teeth − 1)/2 = " + std::to_string(half) + " neighbours are modelled");
     c.z = g.z;
     c.max_offset = s.max_offset;
-    c.depth = s.reference_depth_mm;
-    c.load_half_width = s.load_half_width_mm;
+    c.depth = depth;
+    c.load_half_width = a;
     c.dofs = mesh.dof_count();
     c.elements = mesh.element_count();
 
     // Sample roll angles: uniform in arc length (s = r_b ξ²/2) from a_ref above the form circle to the tip.
     const double xi_form = g.roll_angle(g.r_form), xi_tip = g.roll_angle(g.ra);
-    const double xi_lo = std::sqrt(xi_form * xi_form + 2.0 * s.load_half_width_mm / g.rb);
+    const double xi_lo = std::sqrt(xi_form * xi_form + 2.0 * a / g.rb);
     const int n = s.samples;
     c.roll.resize(n);
     for (int i = 0; i < n; ++i) c.roll[i] = std::sqrt(xi_lo * xi_lo + (xi_tip * xi_tip - xi_lo * xi_lo) * i / (n - 1.0));
@@ -174,16 +207,17 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
 
     // Load cases: n distributed normal loads on tooth 0's right flank, then tip-corner x and y.
     const std::vector<BoundaryEdge> boundary = boundary_edges(mesh);
-    const auto on_flank = [&g](const Eigen::Vector2d& p) {
+    // Lengths below in units of the paper's module (3 mm), so the model is the same at any size.
+    const double scale = g.m / 3.0;
+    const auto on_flank = [&g, scale](const Eigen::Vector2d& p) {
         const double R = p.norm();
-        if (R < g.r_form - 1e-9 || R > g.ra + 1e-9 || p.x() <= 0) return false;
-        return std::abs(polar_angle(p) - g.involute_half_angle(std::max(R, g.rb))) * R < 1e-7;
+        if (R < g.r_form - 1e-9 * scale || R > g.ra + 1e-9 * scale || p.x() <= 0) return false;
+        return std::abs(polar_angle(p) - g.involute_half_angle(std::max(R, g.rb))) * R < 1e-7 * scale;
     };
     const std::vector<BoundaryEdge> flank_edges = edges_where(mesh, boundary, on_flank);
     if (flank_edges.empty()) throw NumericalError("gear mesh of the " + g.name + ": no boundary edge found on the loaded flank");
     Eigen::MatrixXd F = Eigen::MatrixXd::Zero(mesh.dof_count(), n + 2);
     std::vector<Eigen::Vector2d> points(n), normals(n);
-    const double a = s.load_half_width_mm;
     for (int j = 0; j < n; ++j) {
         const double R = g.radius_at_roll(c.roll[j]);
         points[j] = g.involute_point(R);
@@ -193,7 +227,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         for (const auto& e : flank_edges) {
             double dmin = 1e300;
             for (int q : e.nodes) dmin = std::min(dmin, (mesh.nodes.col(q) - p).norm());
-            if (dmin < a + 1.5) near.push_back(e);
+            if (dmin < a + 1.5 * scale) near.push_back(e);
         }
         const TractionField hertz = [&](const Eigen::Vector2d& x, const Eigen::Vector2d&) -> Eigen::Vector2d {
             const double sx = (x - p).dot(tan) / a;
@@ -205,7 +239,12 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         Eigen::Vector2d resultant = Eigen::Vector2d::Zero();
         for (int q = 0; q < mesh.node_count(); ++q) resultant += f.segment<2>(2 * q);
         const double along = -resultant.dot(nrm);
-        if (!(along > 0.3)) throw NumericalError("flank load case " + std::to_string(j) + " of the " + g.name + " lost its load");
+        if (!(along > 0.3)) {
+            throw NumericalError("FE load at flank sample " + std::to_string(j) + " of the " + g.name + " (radius " +
+                                 fmt_mm(R) + "): only " + fmt_mm(100 * along) + " % of the Hertz pressure of half-width " +
+                                 fmt_mm(a) + " mm " + length_origin(settings.load_half_width_mm, "load_half_width_mm", "m/12") +
+                                 " lies on the meshed flank; a smaller [fem] load_half_width_mm or a finer mesh is needed");
+        }
         F.col(j) = f / along;
     }
     F(dof_index(body.tip_corner_node, 0), n) = 1.0;
@@ -216,7 +255,7 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     // Readings at the reference points of teeth −K..K.
     const PointLocator locator(mesh);
     const Eigen::Vector2d tip_normal = involute_normal(g, g.ra);
-    const Eigen::Vector2d tip_ref = c.tip_corner - s.reference_depth_mm * tip_normal;
+    const Eigen::Vector2d tip_ref = c.tip_corner - depth * tip_normal;
     const int offsets = 2 * c.max_offset + 1;
     c.nn.assign(offsets, Eigen::MatrixXd(n, n));
     c.flank_from_tip.assign(offsets, Eigen::MatrixXd(n, 2));
@@ -227,10 +266,12 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         std::vector<PointWeights> w(n);
         std::vector<Eigen::Vector2d> nk(n);
         for (int i = 0; i < n; ++i) {
-            w[i] = locator.locate(to_tooth(points[i] - s.reference_depth_mm * normals[i], k, g.z));
+            w[i] = locate_reference(locator, to_tooth(points[i] - depth * normals[i], k, g.z), [&] {
+                return "flank sample " + std::to_string(i) + " (radius " + fmt_mm(g.radius_at_roll(c.roll[i])) + " mm)";
+            });
             nk[i] = to_tooth(normals[i], k, g.z);
         }
-        const PointWeights wt = locator.locate(to_tooth(tip_ref, k, g.z));
+        const PointWeights wt = locate_reference(locator, to_tooth(tip_ref, k, g.z), [] { return std::string("the tip corner"); });
         for (int j = 0; j < n + 2; ++j) {
             const auto col = U.col(j);
             const Eigen::Vector2d ut = from_tooth(interpolate(wt, col), k, g.z);

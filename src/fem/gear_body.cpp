@@ -39,8 +39,9 @@ void GearMeshSettings::validate(const std::string& where, int z) const {
     (void)z;
     require(teeth == 0 || (teeth >= 3 && teeth % 2 == 1), where, "fem.teeth", teeth,
             "the rule: 0 (the whole gear) or an odd number of teeth >= 3 centred on the loaded tooth");
-    for (auto [name, v] : {std::pair{"fem.across", across}, {"fem.flank", flank}, {"fem.fillet", fillet},
-                           {"fem.foot", foot}, {"fem.root", root}, {"fem.rim", rim}})
+    for (auto [name, v] : {std::pair{"fem.across_elements", across}, {"fem.flank_elements", flank},
+                           {"fem.fillet_elements", fillet}, {"fem.foot_elements", foot},
+                           {"fem.root_elements", root}, {"fem.rim_elements", rim}})
         require(v >= 1 && v <= 400, where, name, v, "the rule: 1 <= count <= 400");
     require(flank_grading >= 0 && flank_grading < 0.95, where, "fem.flank_grading", flank_grading,
             "the rule: 0 <= grading < 0.95");

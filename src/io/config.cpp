@@ -216,8 +216,8 @@ contact::EvaluatorSettings read_evaluator_settings(const CaseConfig& config) {
         s.mesh.flank_grading = r.number_or("flank_grading", s.mesh.flank_grading);
         s.mesh.refinement = r.number_or("refinement", s.mesh.refinement);
         s.compliance.samples = count("flank_samples", s.compliance.samples);
-        s.compliance.reference_depth_mm = r.number_or("reference_depth_mm", s.compliance.reference_depth_mm);
-        s.compliance.load_half_width_mm = r.number_or("load_half_width_mm", s.compliance.load_half_width_mm);
+        s.compliance.reference_depth_mm = r.optional_number("reference_depth_mm");  // default: module / 3
+        s.compliance.load_half_width_mm = r.optional_number("load_half_width_mm");  // default: module / 12
         s.compliance.max_offset = count("neighbour_teeth", s.compliance.max_offset);
         s.use_cache = r.boolean_or("cache", s.use_cache);
         r.finish();
@@ -225,13 +225,13 @@ contact::EvaluatorSettings read_evaluator_settings(const CaseConfig& config) {
     if (const toml::table* t = config.document["contact"].as_table()) {
         TableReader r(f, *t, "contact");
         s.contact.positions = static_cast<int>(r.integer_or("positions", s.contact.positions));
-        s.contact.tip_edge_radius_mm = r.number_or("tip_edge_radius_mm", s.contact.tip_edge_radius_mm);
-        s.contact.max_rigid_gap_mm = r.number_or("max_rigid_gap_mm", s.contact.max_rigid_gap_mm);
+        s.contact.tip_edge_radius_mm = r.optional_number("tip_edge_radius_mm");  // default: module / 15
+        s.contact.max_rigid_gap_mm = r.optional_number("max_rigid_gap_mm");      // default: module / 6
         r.finish();
     }
     s.mesh.validate(f, std::min(config.pair.pinion.teeth, config.pair.gear.teeth));
-    s.compliance.validate(f);
-    s.contact.validate(f);
+    s.compliance.validate(f, config.pair.pinion.module_mm);
+    s.contact.validate(f, config.pair.pinion.module_mm);
     return s;
 }
 

@@ -52,6 +52,7 @@ inline int run_gearopt(const std::string& args, std::string& output, const TempD
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 
 namespace gearopt::test {
 
@@ -67,12 +68,13 @@ inline contact::EvaluatorSettings test_settings(const io::Case& c, double refine
     return s;
 }
 
-/// Mesh model of a case with the test cache: FE refinement, positions and reference depth [mm].
+/// Mesh model of a case with the test cache: FE refinement, positions and reference depth [mm] (default:
+/// the module rule, m/3, which is 1 mm for the paper's pair).
 inline std::shared_ptr<const contact::MeshModel> model_of(const io::Case& c, double refinement, int positions = 64,
-                                                          double depth_mm = 1.0) {
+                                                          std::optional<double> depth_mm = std::nullopt) {
     auto s = test_settings(c, refinement);
     s.contact.positions = positions;
-    s.compliance.reference_depth_mm = depth_mm;
+    if (depth_mm) s.compliance.reference_depth_mm = depth_mm;
     return contact::build_mesh_model(c.geometry, s).model;
 }
 

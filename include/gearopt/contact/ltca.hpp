@@ -29,16 +29,29 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace gearopt::contact {
 
+/// Config keys in brackets ([contact] ...). The lengths scale with the module m unless given
+/// (defaults exactly 0.2 mm and 0.5 mm for the paper's m = 3 mm).
 struct ContactSettings {
-    int positions = 64;               ///< mesh positions over one base pitch
-    double tip_edge_radius_mm = 0.2;  ///< radius of the rounded tip edge (Hertz term of corner contacts)
-    double max_rigid_gap_mm = 0.5;    ///< off-path candidates with a larger unloaded gap are not considered
-    void validate(const std::string& where) const;
+    int positions = 64;  ///< [contact] positions: mesh positions over one base pitch
+    /// [contact] tip_edge_radius_mm: radius of the rounded tip edge (Hertz term of corner contacts);
+    /// default m/15. At most 5m/3.
+    std::optional<double> tip_edge_radius_mm;
+    /// [contact] max_rigid_gap_mm: off-path candidates with a larger unloaded gap are not considered;
+    /// default m/6. At most 5m/3.
+    std::optional<double> max_rigid_gap_mm;
+
+    static constexpr double kTipEdgeRadiusModules = 15.0;  ///< default radius = m / this
+    static constexpr double kMaxRigidGapModules = 6.0;     ///< default gap = m / this
+    /// The settings with every default length resolved for module `module_mm`.
+    ContactSettings resolved(double module_mm) const;
+    /// Throws InputError naming the config key; lengths are checked against `module_mm`.
+    void validate(const std::string& where, double module_mm) const;
 };
 
 enum class ContactKind { on_path, pinion_tip, gear_tip };
@@ -104,7 +117,9 @@ struct EvaluateOptions {
     /// the peak-to-peak and the exact extent of the loaded contact (loaded_L_min/max); the mean and the
     /// harmonics come from the samples. Skipped at zero torque (no pair carries load).
     bool locate_extrema = true;
-    double event_tolerance_mm = 1e-6;  ///< width of the bracket that locates a contact change on the line of action
+    /// Width of the bracket that locates a contact change on the line of action; default 1e-6 mm × m/3
+    /// (scales with the module, so the located curve is the same at any size).
+    std::optional<double> event_tolerance_mm;
 };
 
 /// One STE evaluation over a mesh cycle.
@@ -151,9 +166,12 @@ public:
     /// are position_at(A + i p_b / N, Limit::right)).
     MeshPosition position_at(double L0, Limit limit) const;
     /// Smooth segment of the curve at L0 (right limit; see ProfileEndPosition).
-    int segment_of(double L0) const { return L0_E_ > 0 && L0 >= L0_E_ - kProfileEndTolerance ? 1 : 0; }
+    int segment_of(double L0) const { return L0_E_ > 0 && L0 >= L0_E_ - profile_end_tolerance() ? 1 : 0; }
     const std::vector<ProfileEndPosition>& profile_ends() const { return profile_ends_; }
-    static constexpr double kProfileEndTolerance = 1e-9;  ///< [mm]: a candidate this close to A or E lies at the end
+    /// Lengths that are tolerances scale with the module: this is m / 3 (1 for the paper's pair).
+    double length_scale() const { return length_scale_; }
+    /// [mm]: a candidate this close to A or E lies at the end (1e-9 mm × m/3).
+    double profile_end_tolerance() const { return 1e-9 * length_scale_; }
     /// Load sharing at one position under `relief` and the load `total_load_N` [N].
     LoadSharingResult solve(const MeshPosition& position, const ReliefDesign& relief, double total_load_N) const;
 
@@ -170,6 +188,7 @@ private:
     PairGeometry geometry_;
     fem::FlankCompliance c1_, c2_;
     ContactSettings settings_;
+    double length_scale_ = 1;
     /// What position_at needs of the geometry alone, computed once (it runs per located point).
     struct Frame {
         Eigen::Vector2d u, T1, O2;            ///< line of action direction, its start, the gear centre

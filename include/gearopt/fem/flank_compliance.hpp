@@ -24,12 +24,23 @@
 
 namespace gearopt::fem {
 
+/// Config keys in brackets ([fem] ...). The lengths scale with the module m unless given: the model
+/// is then the same at any size (defaults exactly 1 mm and 0.25 mm for the paper's m = 3 mm).
 struct ComplianceSettings {
-    int samples = 36;                  ///< flank sample points from the form circle to the tip
-    double reference_depth_mm = 1.0;   ///< d
-    double load_half_width_mm = 0.25;  ///< a_ref of the FE load spread
-    int max_offset = 2;                ///< neighbours read on each side (≤ (teeth − 1)/2)
-    void validate(const std::string& where) const;
+    int samples = 36;  ///< [fem] flank_samples: flank sample points from the form circle to the tip
+    /// [fem] reference_depth_mm, d; default m/3. At most 5m/3 (5 mm for m = 3).
+    std::optional<double> reference_depth_mm;
+    /// [fem] load_half_width_mm, a_ref of the FE load spread; default m/12. At most 2m/3.
+    std::optional<double> load_half_width_mm;
+    int max_offset = 2;  ///< [fem] neighbour_teeth: neighbours read on each side (≤ (teeth − 1)/2)
+
+    static constexpr double kDepthModules = 3.0;       ///< default d = m / this
+    static constexpr double kHalfWidthModules = 12.0;  ///< default a_ref = m / this
+    /// The settings with every default length resolved for module `module_mm` (the division keeps the
+    /// paper's values exact: 3/3 = 1, 3/12 = 0.25).
+    ComplianceSettings resolved(double module_mm) const;
+    /// Throws InputError naming the config key; lengths are checked against `module_mm`.
+    void validate(const std::string& where, double module_mm) const;
 };
 
 /// Flank compliance of one gear. Grid: `roll` (ξ of the samples, increasing, uniform in arc length).
