@@ -3,6 +3,7 @@
 
 #include <gearopt/common/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -18,18 +19,31 @@ ReliefDesign no_relief(const PairGeometry& g) {
     return d;
 }
 
+namespace {
+/// Relief lengths [rad of roll] at or below this are the zero-length limit.
+constexpr double kMinLength = 1e-12;
+
+/// C · u^p at u = distance / length from the start, for a relief of `length` ≥ 0 whose end is
+/// `beyond_end` past the point (≤ 0 before the end). Zero length is the limit of a start that
+/// approaches the end: nothing before the end, the full magnitude at it, and beyond it (below the
+/// start of active profile, where the law continues) a law of length kMinLength, as steep as the
+/// limit's is unbounded. So a start exactly at the end gives what a start a hair before it gives.
+double relief_law(double mag, double p, double distance, double length, double beyond_end) {
+    if (length > kMinLength) return mag * std::pow(distance / length, p);
+    if (beyond_end < -kMinLength) return 0.0;
+    return mag * std::pow(1.0 + std::max(beyond_end, 0.0) / kMinLength, p);
+}
+}  // namespace
+
 double relief_um(const FlankRelief& f, ReliefShape shape, double xi, double root_end_roll, double tip_roll) {
     const double p = shape == ReliefShape::linear ? 1.0 : 2.0;
-    if (xi > f.tip_start_roll && f.tip_mag_um != 0.0) {
-        const double len = tip_roll - f.tip_start_roll;
-        if (len <= 1e-12) return 0.0;  // a relief of zero length removes nothing from the profile
-        return f.tip_mag_um * std::pow((xi - f.tip_start_roll) / len, p);
-    }
-    if (xi < f.root_start_roll && f.root_mag_um != 0.0) {
-        const double len = f.root_start_roll - root_end_roll;
-        if (len <= 1e-12) return 0.0;
-        return f.root_mag_um * std::pow((f.root_start_roll - xi) / len, p);
-    }
+    // A start beyond its end (a perturbed design) leaves no relief: neither branch is entered.
+    const double tip_len = tip_roll - f.tip_start_roll;
+    if (f.tip_mag_um != 0.0 && tip_len >= 0 && (xi > f.tip_start_roll || xi >= tip_roll - kMinLength))
+        return relief_law(f.tip_mag_um, p, xi - f.tip_start_roll, tip_len, xi - tip_roll);
+    const double root_len = f.root_start_roll - root_end_roll;
+    if (f.root_mag_um != 0.0 && root_len >= 0 && (xi < f.root_start_roll || xi <= root_end_roll + kMinLength))
+        return relief_law(f.root_mag_um, p, f.root_start_roll - xi, root_len, root_end_roll - xi);
     return 0.0;
 }
 

@@ -6,6 +6,10 @@
 // ξ_ts the involute is unmodified. Beyond the ends (above the tip — never reached — or below the start of
 // active profile, reachable only by contact outside the theoretical path) the same law continues: a
 // profile grinder keeps its path, and a step back to zero would be excess material.
+// A start at its end (ξ_ts = ξ_tip, ξ_rs = ξ_re: zero length) is the limit of a start approaching the
+// end: no relief on the flank, C at the end point itself (the tip corner is cut back by C_t), and below
+// the start of active profile an unboundedly steep law. So the objective is continuous at the bound of
+// the design space. A start beyond its end (only a perturbed design) leaves no relief.
 #pragma once
 
 #include <gearopt/geometry/gear.hpp>
