@@ -74,8 +74,10 @@ const char* to_string(ContactKind k) {
 
 void ContactSettings::validate(const std::string& where) const {
     require(positions >= 8 && positions <= 4096, where, "contact.positions", positions, "the rule: 8 <= positions <= 4096");
-    require(tip_edge_radius_mm > 0 && tip_edge_radius_mm <= 5, where, "contact.tip_edge_radius_mm", tip_edge_radius_mm,
-            "the rule: 0 < radius <= 5 mm");
+    // Below 1 µm an edge round is smaller than the surface roughness and its Hertz term has no meaning
+    // (a denormal radius made the load sharing fail; docs/theory.md §14).
+    require(tip_edge_radius_mm >= 1e-3 && tip_edge_radius_mm <= 5, where, "contact.tip_edge_radius_mm", tip_edge_radius_mm,
+            "the rule: 0.001 <= radius <= 5 mm");
     require(max_rigid_gap_mm > 0 && max_rigid_gap_mm <= 5, where, "contact.max_rigid_gap_mm", max_rigid_gap_mm,
             "the rule: 0 < gap <= 5 mm");
 }

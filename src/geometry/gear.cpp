@@ -158,6 +158,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     g.m = in.module_mm;
     g.alpha = in.pressure_angle_deg * pi / 180.0;
     g.x = in.profile_shift_mm / in.module_mm;
+    g.shift_key = in.shift_key;
     g.r = g.m * g.z / 2.0;
     g.rb = g.r * std::cos(g.alpha);
     g.ra = in.outer_diameter_mm / 2.0;
@@ -384,18 +385,26 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
 }
 
 void require_analysable(const PairGeometry& g, const std::string& where) {
+    // Each message names a key the user wrote and says which derived quantity it broke.
     if (g.contact_ratio < 1.0)
-        throw input_error(where, "contact_ratio", g.contact_ratio,
-                          "the rule: the contact analysis needs a contact ratio >= 1 (continuous contact)");
-    if (g.fillet_interference1 || g.fillet_interference2)
-        throw input_error(where, g.fillet_interference1 ? "pinion start of active profile radius [mm]"
-                                                        : "gear start of active profile radius [mm]",
-                          g.fillet_interference1 ? g.r_sap1 : g.r_sap2,
-                          "the rule: must lie above the form circle (fillet interference)");
-    if (g.pinion.undercut || g.gear.undercut)
-        throw input_error(where, g.pinion.undercut ? "pinion form radius [mm]" : "gear form radius [mm]",
-                          g.pinion.undercut ? g.pinion.r_form : g.gear.r_form,
-                          "the rule: undercut teeth are not modelled by the FE mesher (increase the profile shift)");
+        throw input_error(where, "pair.centre_distance_mm", g.a_w,
+                          "the rule: the contact analysis needs continuous contact, contact_ratio >= 1; the tip "
+                          "diameters and this centre distance give contact_ratio = " + fmt(g.contact_ratio, 5));
+    for (int k = 0; k < 2; ++k) {
+        const bool interference = k == 0 ? g.fillet_interference1 : g.fillet_interference2;
+        if (!interference) continue;
+        const GearGeometry &cut = k == 0 ? g.pinion : g.gear, &tip = k == 0 ? g.gear : g.pinion;
+        throw input_error(where, tip.name + ".outer_diameter_mm", 2 * tip.ra,
+                          "the rule: the " + tip.name + " tip must not reach the " + cut.name +
+                              " fillet: it starts the active profile at r = " + fmt(k == 0 ? g.r_sap1 : g.r_sap2, 4) +
+                              " mm, below the " + cut.name + "'s form circle r = " + fmt(cut.r_form, 4) +
+                              " mm (fillet interference)");
+    }
+    for (const GearGeometry* gg : {&g.pinion, &g.gear})
+        if (gg->undercut)
+            throw input_error(where, gg->name + "." + gg->shift_key, gg->shift_key == "profile_shift_coefficient" ? gg->x : gg->x * gg->m,
+                              "the rule: the teeth are undercut (the hob tip cuts the involute below r = " +
+                                  fmt(gg->r_form, 4) + " mm), which the FE mesher does not model: increase the profile shift");
 }
 
 }  // namespace gearopt

@@ -34,6 +34,7 @@ GearInput read_gear(TableReader t, const std::string& name) {
                                 : g.module_mm * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; },
                                                          "-3 <= x <= 3");
     const double m = g.module_mm;
+    g.shift_key = has_mm ? "addendum_modification_mm" : "profile_shift_coefficient";
     g.face_width_mm = t.number("face_width_mm", [m](double v) { return v >= 0.01 * m && v <= 1000 * m; },
                                "0.01 module_mm <= face_width_mm <= 1000 module_mm");
     g.hob_tip_radius_mm = t.number("hob_tip_radius_mm", non_negative, "hob_tip_radius_mm >= 0");

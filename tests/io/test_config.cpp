@@ -196,3 +196,17 @@ TEST_CASE("where the model leaves its validity the case loads with a warning (do
         CHECK(has_warning(load_text(edit(b, "inertia_kgm2 = 0.0008076", "inertia_kgm2 = 0.00001")), "steel ring"));
     }
 }
+
+TEST_CASE("a pair the contact analysis cannot take is refused naming the key the user wrote", "[io][config][input]") {
+    std::string t = test::read_file(test::source_path("configs/fzg_c14.toml"));
+    t = edit(t, "profile_shift_coefficient = 0.1817", "profile_shift_coefficient = 1e-9");  // undercut pinion
+    const io::Case c = load_text(t);
+    REQUIRE(c.geometry.pinion.undercut);
+    CHECK_THROWS_WITH(require_analysable(c.geometry, "f.toml"),
+                      Contains("f.toml: pinion.profile_shift_coefficient = 1e-09") && Contains("undercut"));
+    const io::Case shortened = load_text(edit(edit(base_config(), "outer_diameter_mm = 93.1", "outer_diameter_mm = 90.0"),
+                                              "outer_diameter_mm = 139.7", "outer_diameter_mm = 136.0"));
+    REQUIRE(shortened.geometry.contact_ratio < 1.0);
+    CHECK_THROWS_WITH(require_analysable(shortened.geometry, "f.toml"),
+                      Contains("pair.centre_distance_mm = 111") && Contains("contact_ratio = 0."));
+}

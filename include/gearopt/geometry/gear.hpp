@@ -26,6 +26,7 @@ struct GearInput {
     double module_mm = 0;
     double pressure_angle_deg = 0;  ///< of the generating rack
     double profile_shift_mm = 0;    ///< addendum modification x·m (rack moved away from the centre)
+    std::string shift_key = "profile_shift_coefficient";  ///< the key it was given by (for messages)
     double hob_addendum_mm = 0;     ///< tool addendum h_a0 (cuts the dedendum); from the root diameter
     double hob_tip_radius_mm = 0;   ///< tool tip round ρ
     double outer_diameter_mm = 0;   ///< tip diameter d_a
@@ -47,6 +48,7 @@ struct GearGeometry {
     int z = 0;
     double m = 0, alpha = 0;          ///< module [mm], rack pressure angle [rad]
     double x = 0;                     ///< profile shift coefficient
+    std::string shift_key = "profile_shift_coefficient";  ///< the input key of the shift (messages)
     double r = 0, rb = 0, ra = 0, rf = 0;  ///< reference, base, tip, root radii [mm]
     double r_inner = 0;               ///< bore radius [mm]
     double s = 0;                     ///< tooth thickness on the reference circle [mm]
