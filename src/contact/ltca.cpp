@@ -84,9 +84,12 @@ void ContactSettings::validate(const std::string& where, double module_mm) const
     require(positions >= 8 && positions <= 4096, where, "contact.positions", positions, "the rule: 8 <= positions <= 4096");
     std::ostringstream m;
     m << " (module " << module_mm << " mm)";
+    // Below 1 µm an edge round is smaller than the surface roughness and its Hertz term has no meaning
+    // (a denormal radius made the load sharing fail; docs/theory.md §14).
     if (tip_edge_radius_mm)
-        require(*tip_edge_radius_mm > 0 && *tip_edge_radius_mm <= 5 * module_mm / 3, where, "contact.tip_edge_radius_mm",
-                *tip_edge_radius_mm, "the rule: 0 < radius <= 5/3 module" + m.str());
+        require(*tip_edge_radius_mm >= 1e-3 && *tip_edge_radius_mm <= 5 * module_mm / 3, where,
+                "contact.tip_edge_radius_mm", *tip_edge_radius_mm,
+                "the rule: 0.001 mm <= radius <= 5/3 module" + m.str());
     if (max_rigid_gap_mm)
         require(*max_rigid_gap_mm > 0 && *max_rigid_gap_mm <= 5 * module_mm / 3, where, "contact.max_rigid_gap_mm",
                 *max_rigid_gap_mm, "the rule: 0 < gap <= 5/3 module" + m.str());
