@@ -21,6 +21,7 @@ Command register_optimize(CLI::App& app);
 Command register_dynamics(CLI::App& app);
 Command register_reliability(CLI::App& app);
 Command register_bench(CLI::App& app);
+Command register_harris(CLI::App& app);
 
 inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_geometry(app));
@@ -29,6 +30,7 @@ inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_dynamics(app));
     list.push_back(register_reliability(app));
     list.push_back(register_bench(app));
+    list.push_back(register_harris(app));
 }
 
 }  // namespace gearopt::app

@@ -1,0 +1,105 @@
+// `gearopt harris CONFIG [--relief FILE]... [--compare RESULT.json]... [--from F] [--to F] [--steps N]
+// [--out DIR]`: the Harris map — STE peak-to-peak (of the curve), mean and harmonics against torque, from
+// F to F times the design torque, for the unmodified pair and every design given. One FE compliance; the
+// contact is solved again at each load (docs/theory.md, profile modifications and load range). Writes
+// harris.json, harris.csv and harris.svg.
+#include "commands.hpp"
+#include "common.hpp"
+
+#include <gearopt/contact/load_range.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/output.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+
+namespace gearopt::app {
+
+namespace {
+struct HarrisOptions {
+    std::string config;
+    std::vector<std::string> relief, compare;
+    double from = 0.1, to = 1.5;
+    int steps = 15;
+    std::optional<std::string> out;
+    bool no_cache = false;
+};
+
+/// The designs of the map: the unmodified pair first, then the config's relief, then every file given.
+std::vector<io::HarrisDesign> designs_of(const HarrisOptions& o, const io::Case& c) {
+    std::vector<io::HarrisDesign> d;
+    d.push_back({"unmodified", "no relief", no_relief(c.geometry), {}});
+    if (c.config.relief.given) d.push_back({"config relief", o.config, c.relief, {}});
+    std::vector<std::string> files = o.relief;
+    files.insert(files.end(), o.compare.begin(), o.compare.end());
+    for (const auto& f : files) {
+        std::string name = f;
+        for (int n = 2; std::any_of(d.begin(), d.end(), [&](const auto& x) { return x.name == name; }); ++n)
+            name = f + " (" + std::to_string(n) + ")";
+        d.push_back({name, f, io::load_relief_file(f, c.geometry), {}});
+    }
+    return d;
+}
+
+int run_harris(const HarrisOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    io::Case c = io::load_case(o.config);
+    require_analysable(c.geometry, o.config);
+    contact::EvaluatorSettings settings = io::read_evaluator_settings(c.config);
+    if (o.no_cache) settings.use_cache = false;
+    const double T = c.config.pair.torque_Nmm;
+    const std::vector<double> torques =
+        contact::torque_levels(T, o.from, o.to, o.steps, "gearopt harris", "--from", "--to", "--steps");
+    std::vector<io::HarrisDesign> designs = designs_of(o, c);
+    print_warnings(c.geometry);
+    io::OutputDir out = io::OutputDir::create(o.out, "harris");
+
+    const contact::MeshModelBuild build = build_model("harris", c.geometry, settings);
+    const contact::MeshModel& model = *build.model;
+    const int harmonics = std::min(7, (settings.contact.positions - 1) / 2);
+    const auto ts = std::chrono::steady_clock::now();
+    for (auto& d : designs) d.levels = contact::load_line(model, d.relief, torques, harmonics, d.name);
+    const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+
+    std::cout << io::harris_table(designs, T);
+    nlohmann::json j = io::harris_json(designs, c.geometry, T);
+    j["config"] = o.config;
+    j["positions"] = settings.contact.positions;
+    j["timing"] = {{"compliance_s", build.compliance_seconds},
+                   {"compliance_cached", build.compliance_cached},
+                   {"contact_solves_s", solve_s},
+                   {"total_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+    io::write_text(out.file("harris.json"), j.dump(2) + "\n");
+    io::write_text(out.file("harris.csv"), io::harris_csv(designs, T));
+    io::write_plot(out.file("harris"), io::harris_plot(designs, T));
+    const auto dir = out.commit();
+    std::cout << "\n" << designs.size() << " design(s) x " << torques.size() << " loads in " << io::num(solve_s, 3)
+              << " s (compliance " << io::num(build.compliance_seconds, 3) << " s"
+              << (build.compliance_cached ? ", cached" : "") << ")\nwrote " << dir.string()
+              << "/{harris.json, harris.csv, harris.svg}\n";
+    return 0;
+}
+}  // namespace
+
+Command register_harris(CLI::App& app) {
+    auto o = std::make_shared<HarrisOptions>();
+    auto* sub = app.add_subcommand(
+        "harris", "Harris map: STE peak-to-peak (of the curve), mean and harmonics against load for the unmodified pair "
+                  "and every design given, on one FE compliance (the contact is solved at each load)");
+    sub->footer("Designs: \"unmodified\" first, then the config's [relief] if it has one, then each --relief and "
+                "--compare file\nin order. The loads are --steps torques equally spaced from --from to --to times "
+                "the design torque\n[pair] torque_Nmm, both ends included.");
+    sub->add_option("config", o->config, "case file (TOML)")->required();
+    sub->add_option("--relief", o->relief, "a design: a TOML file with a [relief] table, or a result.json (repeatable)");
+    sub->add_option("--compare", o->compare, "a design: the result.json of gearopt optimize, or a TOML [relief] file (repeatable)");
+    sub->add_option("--from", o->from, "lowest load as a fraction of the design torque (default 0.1)");
+    sub->add_option("--to", o->to, "highest load as a fraction of the design torque (default 1.5)");
+    sub->add_option("--steps", o->steps, "number of loads, both ends included (default 15)");
+    sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");
+    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    return {sub, [o] { return run_harris(*o); }};
+}
+
+}  // namespace gearopt::app
