@@ -44,7 +44,7 @@ std::string table5(const ReliefDesign& d, const PairGeometry& g) {
                       (k == 0 ? g.roll1.sap : g.roll2.sap) * deg);
         s += b;
     }
-    return s;
+    return s + io::relief_units_table(d, g);
 }
 
 int run_optimize(const OptimizeOptions& o) {

@@ -62,6 +62,24 @@ void validate_relief(const ReliefDesign& d, const PairGeometry& g, const std::st
     }
 }
 
+double start_roll(const ReliefStart& s, bool tip, const GearGeometry& gg, const RollAngles& ra) {
+    switch (s.form) {
+        case StartForm::roll_deg: return s.value * std::numbers::pi / 180.0;
+        case StartForm::length_mm: return tip ? ra.tip - s.value / gg.rb : ra.sap + s.value / gg.rb;
+        case StartForm::diameter_mm: {
+            const double q = 0.5 * s.value / gg.rb;
+            return q >= 1.0 ? std::sqrt(q * q - 1.0) : std::nan("");
+        }
+    }
+    return std::nan("");
+}
+
+ReliefStartForms start_forms(const FlankRelief& f, const GearGeometry& gg, const RollAngles& ra) {
+    constexpr double deg = 180.0 / std::numbers::pi;
+    return {f.tip_start_roll * deg,  gg.rb * (ra.tip - f.tip_start_roll),  2.0 * gg.radius_at_roll(f.tip_start_roll),
+            f.root_start_roll * deg, gg.rb * (f.root_start_roll - ra.sap), 2.0 * gg.radius_at_roll(f.root_start_roll)};
+}
+
 std::vector<KChartPoint> kchart(const ReliefDesign& d, const PairGeometry& g, int n) {
     std::vector<KChartPoint> out;
     out.reserve(2 * n);

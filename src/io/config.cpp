@@ -9,11 +9,11 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 namespace gearopt::io {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 auto positive = [](double v) { return v > 0; };
 auto non_negative = [](double v) { return v >= 0; };
@@ -66,16 +66,74 @@ GearInput read_gear(TableReader t, const std::string& name) {
     return g;
 }
 
-FlankRelief read_flank(TableReader t) {
-    FlankRelief f;
-    f.tip_start_roll = t.number("tip_start_roll_deg", non_negative, "tip_start_roll_deg >= 0") * kDeg;
+/// The keys of one start in its three forms: roll angle, length on the line of action, diameter.
+struct StartKeys {
+    const char *roll, *length, *diameter;
+};
+constexpr StartKeys kTipKeys{"tip_start_roll_deg", "tip_length_mm", "tip_start_diameter_mm"};
+constexpr StartKeys kRootKeys{"root_start_roll_deg", "root_length_mm", "root_start_diameter_mm"};
+
+const char* key_of(const StartKeys& k, StartForm f) {
+    return f == StartForm::roll_deg ? k.roll : f == StartForm::length_mm ? k.length : k.diameter;
+}
+
+/// Exactly one of the three forms of a start; `has` and `get` read the file's table.
+template <class Has, class Get>
+ReliefStart read_start(const StartKeys& k, const std::string& file, const std::string& table, Has has, Get get) {
+    const StartForm forms[3] = {StartForm::roll_deg, StartForm::length_mm, StartForm::diameter_mm};
+    std::string given;
+    int n = 0;
+    ReliefStart s;
+    for (StartForm f : forms)
+        if (has(key_of(k, f))) {
+            given += std::string(n++ ? ", " : "") + key_of(k, f);
+            s.form = f;
+        }
+    if (n != 1)
+        throw InputError(file + ": [" + table + "] needs exactly one of " + k.roll + ", " + k.length + " and " +
+                         k.diameter + " (given: " + (n ? given : std::string("none")) + ")");
+    s.value = get(key_of(k, s.form));
+    return s;
+}
+
+FlankReliefInput read_flank(TableReader t, const std::string& table) {
+    FlankReliefInput f;
+    auto has = [&](const char* key) { return t.has(key); };
+    auto get = [&](const char* key) { return t.number(key, non_negative, std::string(key) + " >= 0"); };
+    f.tip = read_start(kTipKeys, t.file(), table, has, get);
     f.tip_mag_um = t.number("tip_mag_um", non_negative, "tip_mag_um >= 0 (a negative relief is excess material)");
-    f.root_start_roll = t.number("root_start_roll_deg", non_negative, "root_start_roll_deg >= 0") * kDeg;
+    f.root = read_start(kRootKeys, t.file(), table, has, get);
     f.root_mag_um = t.number("root_mag_um", non_negative, "root_mag_um >= 0 (a negative relief is excess material)");
-    // root_end_roll_deg is derived (start of active profile); accepted when it matches, for result files.
+    // Derived values (echoed by every output), accepted for result files: root_end_roll_deg (start of active
+    // profile) and tip_roll_deg.
     t.optional_number("root_end_roll_deg");
+    t.optional_number("tip_roll_deg");
     t.finish();
     return f;
+}
+
+/// Checks a start given as a length or a diameter against its range in that unit and converts it.
+double resolve_start(const ReliefStart& s, bool tip, const GearGeometry& gg, const RollAngles& ra,
+                     const std::string& where, const std::string& table) {
+    const StartKeys& k = tip ? kTipKeys : kRootKeys;
+    const std::string key = table + "." + key_of(k, s.form);
+    constexpr double tol = 1e-9;
+    auto check = [&](double lo, double hi, const char* what) {
+        std::ostringstream r;
+        r.precision(9);
+        r << "the allowed range [" << lo << ", " << hi << "] mm (" << what << ")";
+        require(s.value >= lo - tol && s.value <= hi + tol, where, key, s.value, r.str());
+    };
+    const double d_pitch = 2.0 * gg.radius_at_roll(ra.pitch);
+    if (s.form == StartForm::length_mm)
+        check(0.0, gg.rb * (tip ? ra.tip - ra.pitch : ra.pitch - ra.sap),
+              tip ? "on the line of action from the tip to the operating pitch point"
+                  : "on the line of action from the start of active profile to the operating pitch point");
+    if (s.form == StartForm::diameter_mm) {
+        if (tip) check(d_pitch, 2.0 * gg.radius_at_roll(ra.tip), "from the operating pitch diameter to the tip diameter");
+        else check(2.0 * gg.radius_at_roll(ra.sap), d_pitch, "from the start of active profile to the operating pitch diameter");
+    }
+    return start_roll(s, tip, gg, ra);
 }
 }  // namespace
 
@@ -89,8 +147,8 @@ ReliefInput read_relief(TableReader& t) {
     ReliefInput r;
     r.given = true;
     r.shape = t.string("type", {"linear", "parabolic"}) == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
-    r.pinion = read_flank(t.table("pinion"));
-    r.gear = read_flank(t.table("gear"));
+    r.pinion = read_flank(t.table("pinion"), t.key_path("pinion"));
+    r.gear = read_flank(t.table("gear"), t.key_path("gear"));
     t.finish();
     return r;
 }
@@ -136,15 +194,26 @@ Case load_case(const std::string& path) {
     root.finish();
 
     c.geometry = make_pair_geometry(c.config.pair, path);
-    if (c.config.relief.given) {
-        c.relief.shape = c.config.relief.shape;
-        c.relief.pinion = c.config.relief.pinion;
-        c.relief.gear = c.config.relief.gear;
-        validate_relief(c.relief, c.geometry, path);
-    } else {
-        c.relief = no_relief(c.geometry);
-    }
+    c.relief = c.config.relief.given ? resolve_relief(c.config.relief, c.geometry, path) : no_relief(c.geometry);
     return c;
+}
+
+ReliefDesign resolve_relief(const ReliefInput& r, const PairGeometry& g, const std::string& where) {
+    ReliefDesign d;
+    d.shape = r.shape;
+    for (int k = 0; k < 2; ++k) {
+        const FlankReliefInput& in = k == 0 ? r.pinion : r.gear;
+        const GearGeometry& gg = k == 0 ? g.pinion : g.gear;
+        const RollAngles& ra = k == 0 ? g.roll1 : g.roll2;
+        const std::string table = k == 0 ? "relief.pinion" : "relief.gear";
+        FlankRelief& f = k == 0 ? d.pinion : d.gear;
+        f.tip_start_roll = resolve_start(in.tip, true, gg, ra, where, table);
+        f.tip_mag_um = in.tip_mag_um;
+        f.root_start_roll = resolve_start(in.root, false, gg, ra, where, table);
+        f.root_mag_um = in.root_mag_um;
+    }
+    validate_relief(d, g, where);
+    return d;
 }
 
 ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geometry) {
@@ -170,27 +239,33 @@ ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geome
         const std::string type = r.value("type", "");
         if (type != "linear" && type != "parabolic")
             throw input_error(path, "relief.type", "\"" + type + "\"", "the rule: must be \"linear\" or \"parabolic\"");
-        d.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
+        ReliefInput ri;
+        ri.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
         for (int k = 0; k < 2; ++k) {
             const std::string gear = k == 0 ? "pinion" : "gear";
             if (!r.contains(gear)) throw InputError(path + ": relief." + gear + " is missing");
-            FlankRelief& f = k == 0 ? d.pinion : d.gear;
-            f.tip_start_roll = num(r[gear], gear, "tip_start_roll_deg") * kDeg;
-            f.tip_mag_um = num(r[gear], gear, "tip_mag_um");
-            f.root_start_roll = num(r[gear], gear, "root_start_roll_deg") * kDeg;
-            f.root_mag_um = num(r[gear], gear, "root_mag_um");
+            const auto& o = r[gear];
+            FlankReliefInput& f = k == 0 ? ri.pinion : ri.gear;
+            // A result file echoes every start in all three forms; the roll angle is the one read then.
+            auto start = [&](const StartKeys& keys) {
+                if (o.contains(keys.roll)) return ReliefStart{StartForm::roll_deg, num(o, gear, keys.roll)};
+                return read_start(keys, path, "relief." + gear, [&](const char* key) { return o.contains(key); },
+                                  [&](const char* key) { return num(o, gear, key); });
+            };
+            f.tip = start(kTipKeys);
+            f.tip_mag_um = num(o, gear, "tip_mag_um");
+            f.root = start(kRootKeys);
+            f.root_mag_um = num(o, gear, "root_mag_um");
         }
+        d = resolve_relief(ri, geometry, path);
     } else {
         toml::table doc = parse_toml_file(path);
         TableReader root(path, doc, "");
         TableReader t = root.table("relief");
         ReliefInput ri = read_relief(t);
         root.finish();
-        d.shape = ri.shape;
-        d.pinion = ri.pinion;
-        d.gear = ri.gear;
+        d = resolve_relief(ri, geometry, path);
     }
-    validate_relief(d, geometry, path);
     return d;
 }
 

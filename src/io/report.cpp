@@ -65,15 +65,32 @@ nlohmann::json geometry_json(const PairGeometry& g) {
 }
 
 nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g) {
-    auto flank = [&](const FlankRelief& f, const RollAngles& ra) {
+    auto flank = [&](const FlankRelief& f, const GearGeometry& gg, const RollAngles& ra) {
+        const ReliefStartForms u = start_forms(f, gg, ra);
         return nlohmann::json{{"tip_start_roll_deg", f.tip_start_roll * kDeg},
+                              {"tip_length_mm", u.tip_length_mm},
+                              {"tip_start_diameter_mm", u.tip_diameter_mm},
                               {"tip_mag_um", f.tip_mag_um},
                               {"root_start_roll_deg", f.root_start_roll * kDeg},
+                              {"root_length_mm", u.root_length_mm},
+                              {"root_start_diameter_mm", u.root_diameter_mm},
                               {"root_mag_um", f.root_mag_um},
                               {"root_end_roll_deg", ra.sap * kDeg},
                               {"tip_roll_deg", ra.tip * kDeg}};
     };
-    return {{"type", to_string(d.shape)}, {"pinion", flank(d.pinion, g.roll1)}, {"gear", flank(d.gear, g.roll2)}};
+    return {{"type", to_string(d.shape)}, {"pinion", flank(d.pinion, g.pinion, g.roll1)}, {"gear", flank(d.gear, g.gear, g.roll2)}};
+}
+
+std::string relief_units_table(const ReliefDesign& d, const PairGeometry& g) {
+    std::string s = "           L_Ca [mm]  d_ts [mm]   L_Cf [mm]  d_rs [mm]   (relief lengths on the line of action, start diameters)\n";
+    char b[200];
+    for (int k = 0; k < 2; ++k) {
+        const ReliefStartForms u = k == 0 ? start_forms(d.pinion, g.pinion, g.roll1) : start_forms(d.gear, g.gear, g.roll2);
+        std::snprintf(b, sizeof b, "  %-8s %10.4f %10.4f %11.4f %10.4f\n", k == 0 ? "pinion" : "gear", u.tip_length_mm,
+                      u.tip_diameter_mm, u.root_length_mm, u.root_diameter_mm);
+        s += b;
+    }
+    return s;
 }
 
 std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, const std::string& title) {
@@ -117,10 +134,15 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
     s << line1("path AD", g.D - g.A, "mm");
     s << line1("path AE (length of contact)", g.E - g.A, "mm");
     s << "\n  relief (" << to_string(d.shape) << ")                         pinion         gear\n";
-    s << line("tip start roll angle", d.pinion.tip_start_roll * kDeg, d.gear.tip_start_roll * kDeg, "deg");
-    s << line("tip magnitude", d.pinion.tip_mag_um, d.gear.tip_mag_um, "um", 2);
-    s << line("root start roll angle", d.pinion.root_start_roll * kDeg, d.gear.root_start_roll * kDeg, "deg");
-    s << line("root magnitude", d.pinion.root_mag_um, d.gear.root_mag_um, "um", 2);
+    const ReliefStartForms u1 = start_forms(d.pinion, p, g.roll1), u2 = start_forms(d.gear, w, g.roll2);
+    s << line("tip start roll angle", u1.tip_roll_deg, u2.tip_roll_deg, "deg");
+    s << line("tip relief length L_Ca (from the tip)", u1.tip_length_mm, u2.tip_length_mm, "mm");
+    s << line("tip relief start diameter", u1.tip_diameter_mm, u2.tip_diameter_mm, "mm");
+    s << line("tip magnitude C_a", d.pinion.tip_mag_um, d.gear.tip_mag_um, "um", 2);
+    s << line("root start roll angle", u1.root_roll_deg, u2.root_roll_deg, "deg");
+    s << line("root relief length L_Cf (from SAP)", u1.root_length_mm, u2.root_length_mm, "mm");
+    s << line("root relief start diameter", u1.root_diameter_mm, u2.root_diameter_mm, "mm");
+    s << line("root magnitude C_f", d.pinion.root_mag_um, d.gear.root_mag_um, "um", 2);
     s << line("root end roll angle (SAP)", g.roll1.sap * kDeg, g.roll2.sap * kDeg, "deg");
     if (!g.warnings.empty()) {
         s << "\n  warnings:\n";

@@ -47,6 +47,28 @@ double relief_um(const ReliefDesign& d, const PairGeometry& g, int gear_index, d
 /// value and the allowed range.
 void validate_relief(const ReliefDesign& d, const PairGeometry& g, const std::string& where);
 
+/// Where a relief starts, in the form a drawing gives it (ISO 21771 / DIN 3960 terms; docs/theory.md,
+/// profile-modification units): the roll angle ξ_s, the relief length on the line of action (L_Ca from the
+/// tip, L_Cf from the start of active profile, L = r_b Δξ) or the diameter d = 2 r_b sqrt(1 + ξ²) where it
+/// starts. All three are exact transformations of one another.
+enum class StartForm { roll_deg, length_mm, diameter_mm };
+struct ReliefStart {
+    StartForm form = StartForm::roll_deg;
+    double value = 0;  ///< deg, mm on the line of action, or mm of diameter
+};
+
+/// Roll angle ξ of a tip start (`tip` = true, length measured from the tip) or a root start (length
+/// measured from the start of active profile) of gear `gg` with roll angles `ra`. A diameter below the base
+/// circle has no roll angle: NaN (the reader refuses it first).
+double start_roll(const ReliefStart& s, bool tip, const GearGeometry& gg, const RollAngles& ra);
+
+/// The three forms of a flank's starts [deg, mm, mm]: L_Ca = r_b (ξ_tip − ξ_ts), L_Cf = r_b (ξ_rs − ξ_sap).
+struct ReliefStartForms {
+    double tip_roll_deg = 0, tip_length_mm = 0, tip_diameter_mm = 0;
+    double root_roll_deg = 0, root_length_mm = 0, root_diameter_mm = 0;
+};
+ReliefStartForms start_forms(const FlankRelief& f, const GearGeometry& gg, const RollAngles& ra);
+
 /// One row of the K-chart (deviation against roll angle).
 struct KChartPoint {
     int gear_index;        ///< 0 pinion, 1 gear

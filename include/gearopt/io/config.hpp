@@ -13,10 +13,17 @@
 
 namespace gearopt::io {
 
-/// Relief as written in a file: roll angles in degrees. Converted once the geometry is known.
+/// One flank's relief as written in a file: each start in the form it was given (roll angle, length on the
+/// line of action or diameter). Converted to roll angles once the geometry is known (resolve_relief).
+struct FlankReliefInput {
+    ReliefStart tip, root;
+    double tip_mag_um = 0, root_mag_um = 0;
+};
+
+/// Relief as written in a file.
 struct ReliefInput {
     ReliefShape shape = ReliefShape::linear;
-    FlankRelief pinion, gear;  ///< roll angles already converted from degrees to radians of roll
+    FlankReliefInput pinion, gear;
     bool given = false;
 };
 
@@ -41,6 +48,10 @@ Case load_case(const std::string& path);
 
 /// Reads a [relief] table (type, [relief.pinion], [relief.gear]).
 ReliefInput read_relief(TableReader& relief_table);
+
+/// Converts `r` to roll angles on `geometry` and checks every start in the unit it was given (the message
+/// names that key and its allowed range in that unit), then the whole design (validate_relief).
+ReliefDesign resolve_relief(const ReliefInput& r, const PairGeometry& geometry, const std::string& where);
 
 /// Reads a relief design from FILE: a TOML file with a [relief] table, or a result.json of
 /// `gearopt optimize` (its "relief" object). Validated against `geometry`.

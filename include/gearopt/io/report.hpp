@@ -17,6 +17,10 @@ nlohmann::json geometry_json(const PairGeometry& g);
 /// Relief design as JSON (roll angles in degrees, root_end_roll_deg = start of active profile).
 nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
 
+/// Relief lengths on the line of action and start diameters of both flanks (the rows printed beside the
+/// roll angles of the paper's Table 5).
+std::string relief_units_table(const ReliefDesign& d, const PairGeometry& g);
+
 /// The human-readable calculation sheet.
 std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, const std::string& title);
 
