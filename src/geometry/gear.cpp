@@ -1,5 +1,7 @@
 // Rack-generated spur gear geometry (see include/gearopt/geometry/gear.hpp and reference.md §1).
 #include <gearopt/geometry/gear.hpp>
+#include <gearopt/geometry/profile.hpp>
+#include <gearopt/geometry/relief.hpp>
 
 #include <gearopt/common/error.hpp>
 
@@ -23,11 +25,20 @@ void warn(std::vector<std::string>* w, const std::string& msg) {
     if (w) w->push_back(msg);
 }
 
-void check_stated(std::vector<std::string>* w, const std::string& what, std::optional<double> stated,
-                  double computed, double tol) {
-    if (stated && std::abs(*stated - computed) > tol)
-        warn(w, what + ": stated " + fmt(*stated) + ", computed " + fmt(computed) + " (differ by " +
-                    fmt(std::abs(*stated - computed)) + " > " + fmt(tol) + ")");
+/// Warns unless `computed`, cut to the digits the value was stated with, gives the stated value: rounded
+/// (|difference| ≤ half a unit of the last digit) or truncated (same sign, |computed| − |stated| below one
+/// unit; papers print both ways, e.g. the 28/43 = 0.651163 of a ratio printed 0.6511).
+void check_stated(std::vector<std::string>* w, const std::string& what, const std::optional<StatedValue>& stated,
+                  double computed) {
+    if (!stated) return;
+    const double h = stated->half_unit * (1 + 1e-9) + 1e-12 * std::abs(stated->value);
+    const double excess = std::abs(computed) - std::abs(stated->value);
+    const bool rounded = std::abs(stated->value - computed) <= h;
+    const bool truncated = (stated->value >= 0) == (computed >= 0) && excess >= 0 && excess < 2 * h;
+    if (!rounded && !truncated)
+        warn(w, what + ": stated " + fmt(stated->value) + ", computed " + fmt(computed) + " (differ by " +
+                    fmt(std::abs(stated->value - computed)) + ": neither rounds nor truncates to the stated digits, unit " +
+                    fmt(2 * stated->half_unit) + ")");
 }
 }  // namespace
 
@@ -95,13 +106,13 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     g.face_width = in.face_width_mm;
     g.E = in.youngs_modulus_MPa;
     g.nu = in.poisson_ratio;
-    g.inertia = in.inertia_kgm2;
+    g.inertia = in.inertia_kgm2.value_or(0.0);
+    g.density = in.density_kg_m3;
     const std::string at = where + ": [" + in.name + "]";
 
-    check_stated(w, in.name + " thickness on the reference circle [mm] (from the profile shift)", in.stated_thickness_mm,
-                 g.s, 1e-3);
-    check_stated(w, in.name + " base radius [mm]", in.stated_base_radius_mm, g.rb, 1e-3);
-    check_stated(w, in.name + " reference radius [mm]", in.stated_pitch_radius_mm, g.r, 1e-3);
+    check_stated(w, in.name + " thickness on the reference circle [mm] (from the profile shift)", in.stated_thickness_mm, g.s);
+    check_stated(w, in.name + " base radius [mm]", in.stated_base_radius_mm, g.rb);
+    check_stated(w, in.name + " reference radius [mm]", in.stated_pitch_radius_mm, g.r);
 
     // The two tip rounds of one hob tooth must not overlap: b1 <= half the pitch.
     const double b1 = pi * g.m / 4.0 + g.h_a0 * std::tan(g.alpha) + g.rho * (1.0 - std::sin(g.alpha)) / std::cos(g.alpha);
@@ -259,13 +270,41 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
                              " mm lies below its form circle r = " + fmt(g2.r_form, 4) + " mm");
     p.transmission_ratio = static_cast<double>(g1.z) / g2.z;
 
-    if (in.stated_backlash_mm)
-        check_stated(&p.warnings, "circumferential backlash [mm]", in.stated_backlash_mm, p.backlash_circumferential, 5e-3);
-    if (in.stated_backlash_loa_mm)
-        check_stated(&p.warnings, "backlash on the line of action 2b [mm]", in.stated_backlash_loa_mm, p.backlash_loa, 5e-3);
-    check_stated(&p.warnings, "transmission ratio", in.stated_transmission_ratio, p.transmission_ratio, 5e-4);
-    check_stated(&p.warnings, "contact ratio", in.stated_contact_ratio, p.contact_ratio, 5e-4);
+    check_stated(&p.warnings, "circumferential backlash [mm]", in.stated_backlash_mm, p.backlash_circumferential);
+    check_stated(&p.warnings, "backlash on the line of action 2b [mm]", in.stated_backlash_loa_mm, p.backlash_loa);
+    check_stated(&p.warnings, "transmission ratio", in.stated_transmission_ratio, p.transmission_ratio);
+    check_stated(&p.warnings, "contact ratio", in.stated_contact_ratio, p.contact_ratio);
+    // The blank as a solid of the generated section: its inertia stands in when none is given.
+    for (int k = 0; k < 2; ++k) {
+        GearGeometry& gg = k == 0 ? p.pinion : p.gear;
+        const SectionProperties sp = section_properties(p, k);
+        const double rho_b = gg.density * 1e-9 * gg.face_width;  // kg/mm³ × mm = kg/mm²
+        gg.blank_mass = rho_b * sp.area_mm2;
+        gg.blank_inertia = rho_b * sp.polar_moment_mm4 * 1e-6;    // kg mm² → kg m²
+        if (!(gg.inertia > 0)) gg.inertia = gg.blank_inertia, gg.inertia_from_blank = true;
+    }
     return p;
+}
+
+double shift_from_thickness_mm(double s_mm, double m, double alpha) { return (s_mm - m * pi / 2.0) / (2.0 * std::tan(alpha)); }
+
+double shift_from_span_mm(double span_mm, int k, int z, double m, double alpha) {
+    return (span_mm - m * std::cos(alpha) * (pi * (k - 0.5) + z * involute_function(alpha))) / (2.0 * std::sin(alpha));
+}
+
+SectionProperties section_properties(const PairGeometry& pg, int gear_index) {
+    const GearGeometry& g = gear_index == 0 ? pg.pinion : pg.gear;
+    const std::vector<ProfilePoint> o = generate_tooth_profile(pg, gear_index, no_relief(pg), 400, 200);
+    // Triangles (axis, p_i, p_i+1) over one tooth's outline, which spans exactly one angular pitch.
+    double a = 0, j = 0;
+    for (size_t i = 0; i + 1 < o.size(); ++i) {
+        const double x1 = o[i].x_mm, y1 = o[i].y_mm, x2 = o[i + 1].x_mm, y2 = o[i + 1].y_mm;
+        const double t = 0.5 * (x1 * y2 - x2 * y1);
+        a += t;
+        j += t / 6.0 * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2 + x1 * x2 + y1 * y2);
+    }
+    const double ri = g.r_inner;
+    return {std::abs(a) * g.z - pi * ri * ri, std::abs(j) * g.z - 0.5 * pi * ri * ri * ri * ri};
 }
 
 void require_analysable(const PairGeometry& g, const std::string& where) {

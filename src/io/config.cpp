@@ -18,6 +18,47 @@ namespace {
 auto positive = [](double v) { return v > 0; };
 auto non_negative = [](double v) { return v >= 0; };
 
+/// The profile shift in one of the forms a drawing gives: x·m, x, the tooth thickness on the reference
+/// circle, or a span measurement over k teeth (docs/theory.md, gear geometry). Exactly one.
+void read_profile_shift(TableReader& t, const std::string& name, GearInput& g) {
+    const char* keys[] = {"addendum_modification_mm", "profile_shift_coefficient", "reference_thickness_mm",
+                          "span_measurement_mm"};
+    std::string given;
+    int n = 0;
+    for (const char* k : keys)
+        if (t.has(k)) given += std::string(n++ ? ", " : "") + k;
+    if (n != 1)
+        throw InputError(t.file() + ": [" + name +
+                         "] needs exactly one of addendum_modification_mm (x·m), profile_shift_coefficient (x), "
+                         "reference_thickness_mm (s on the reference circle) and span_measurement_mm (W_k, with "
+                         "span_teeth) (given: " + (n ? given : std::string("none")) + ")");
+    const double m = g.module_mm, alpha = g.pressure_angle_deg * std::numbers::pi / 180.0;
+    if (!t.has("span_measurement_mm") && t.has("span_teeth"))
+        throw input_error(t.file(), name + ".span_teeth", "(given)", "the rule: span_teeth goes with span_measurement_mm only");
+    if (t.has("addendum_modification_mm"))
+        g.profile_shift_mm = t.number("addendum_modification_mm", [](double v) { return std::abs(v) < 1e3; }, "|value| < 1000");
+    else if (t.has("profile_shift_coefficient"))
+        g.profile_shift_mm = m * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; }, "-3 <= x <= 3");
+    else if (t.has("reference_thickness_mm")) {
+        const double s = t.number("reference_thickness_mm", positive, "reference_thickness_mm > 0");
+        g.profile_shift_mm = shift_from_thickness_mm(s, m, alpha);
+        require(std::abs(g.profile_shift_mm / m) <= 3, t.file(), name + ".reference_thickness_mm", s,
+                "the rule: the profile shift it implies, x = " + std::to_string(g.profile_shift_mm / m) +
+                    ", must lie in -3 <= x <= 3");
+    } else {
+        const int z = g.teeth;
+        const int k = static_cast<int>(t.integer("span_teeth", [z](long long v) { return v >= 2 && v < z; },
+                                                 "2 <= span_teeth < teeth"));
+        const double w = t.number("span_measurement_mm", positive, "span_measurement_mm > 0");
+        g.profile_shift_mm = shift_from_span_mm(w, k, z, m, alpha);
+        require(std::abs(g.profile_shift_mm / m) <= 3, t.file(), name + ".span_measurement_mm", w,
+                "the rule: the profile shift it implies, x = " + std::to_string(g.profile_shift_mm / m) +
+                    ", must lie in -3 <= x <= 3");
+        g.span_measurement_mm = w;
+        g.span_teeth = k;
+    }
+}
+
 GearInput read_gear(TableReader t, const std::string& name) {
     GearInput g;
     g.name = name;
@@ -25,13 +66,7 @@ GearInput read_gear(TableReader t, const std::string& name) {
     g.module_mm = t.number("module_mm", positive, "module_mm > 0");
     g.pressure_angle_deg = t.number("pressure_angle_deg", [](double v) { return v >= 10 && v <= 35; },
                                     "10 <= pressure_angle_deg <= 35");
-    const bool has_mm = t.has("addendum_modification_mm"), has_x = t.has("profile_shift_coefficient");
-    if (has_mm == has_x)
-        throw InputError(t.file() + ": [" + name +
-                         "] needs exactly one of addendum_modification_mm (x·m) and profile_shift_coefficient (x)");
-    g.profile_shift_mm = has_mm ? t.number("addendum_modification_mm", [](double v) { return std::abs(v) < 1e3; }, "|value| < 1000")
-                                : g.module_mm * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; },
-                                                         "-3 <= x <= 3");
+    read_profile_shift(t, name, g);
     g.face_width_mm = t.number("face_width_mm", positive, "face_width_mm > 0");
     g.hob_tip_radius_mm = t.number("hob_tip_radius_mm", non_negative, "hob_tip_radius_mm >= 0");
     g.outer_diameter_mm = t.number("outer_diameter_mm", positive, "outer_diameter_mm > 0");
@@ -55,11 +90,13 @@ GearInput read_gear(TableReader t, const std::string& name) {
     }
     g.youngs_modulus_MPa = t.number("youngs_modulus_MPa", positive, "youngs_modulus_MPa > 0");
     g.poisson_ratio = t.number("poisson_ratio", [](double v) { return v > 0 && v < 0.5; }, "0 < poisson_ratio < 0.5");
-    g.inertia_kgm2 = t.number("inertia_kgm2", positive, "inertia_kgm2 > 0");
+    g.inertia_kgm2 = t.optional_number("inertia_kgm2", positive, "inertia_kgm2 > 0");
     g.mass_kg = t.optional_number("mass_kg", positive, "mass_kg > 0");
-    g.stated_thickness_mm = t.optional_number("thickness_mm", positive, "thickness_mm > 0");
-    g.stated_base_radius_mm = t.optional_number("base_radius_mm", positive, "base_radius_mm > 0");
-    g.stated_pitch_radius_mm = t.optional_number("pitch_radius_mm", positive, "pitch_radius_mm > 0");
+    g.density_kg_m3 = t.number_or("density_kg_m3", g.density_kg_m3, [](double v) { return v >= 500 && v <= 25000; },
+                                  "500 <= density_kg_m3 <= 25000 (kg per cubic metre; steel 7850)");
+    g.stated_thickness_mm = t.optional_stated("thickness_mm", positive, "thickness_mm > 0");
+    g.stated_base_radius_mm = t.optional_stated("base_radius_mm", positive, "base_radius_mm > 0");
+    g.stated_pitch_radius_mm = t.optional_stated("pitch_radius_mm", positive, "pitch_radius_mm > 0");
     require(g.inner_diameter_mm < g.outer_diameter_mm, t.file(), name + ".inner_diameter_mm", g.inner_diameter_mm,
             "the rule: inner_diameter_mm < outer_diameter_mm");
     t.finish();
@@ -135,6 +172,28 @@ double resolve_start(const ReliefStart& s, bool tip, const GearGeometry& gg, con
     }
     return start_roll(s, tip, gg, ra);
 }
+
+/// Unequal face widths are refused: the 2D model has one width for the contact and both bodies, and the
+/// overhang of a wider gear stiffens its body by an amount a plane model cannot give.
+void check_blanks(const PairInput& p, const std::string& path) {
+    require(p.pinion.face_width_mm == p.gear.face_width_mm, path, "gear.face_width_mm", p.gear.face_width_mm,
+            "the rule: must equal pinion.face_width_mm = " + std::to_string(p.pinion.face_width_mm) +
+                ": unequal face widths are not modelled (the plane-strain model has one width for the contact and "
+                "both bodies, and a wider gear's overhang stiffens its body by an amount it cannot give); give both "
+                "gears the common (contact) width");
+}
+
+/// The anvils of a span measurement must touch the involute, between the form and the tip circles.
+void check_span(const GearInput& in, const GearGeometry& g, const std::string& path) {
+    if (!in.span_measurement_mm) return;
+    const double rM = span_contact_radius_mm(*in.span_measurement_mm, g.rb);
+    std::ostringstream r;
+    r.precision(6);
+    r << "the rule: the anvils over " << in.span_teeth << " teeth touch the flanks at r = " << rM
+      << " mm, which must lie on the involute, between the form circle r_Ff = " << g.r_form
+      << " mm and the tip circle r_a = " << g.ra << " mm (choose another span_teeth)";
+    require(rM >= g.r_form && rM <= g.ra, path, in.name + ".span_measurement_mm", *in.span_measurement_mm, r.str());
+}
 }  // namespace
 
 const std::vector<std::string>& known_sections() {
@@ -178,11 +237,11 @@ Case load_case(const std::string& path) {
         p.centre_distance_mm = t.number("centre_distance_mm", positive, "centre_distance_mm > 0");
         p.torque_Nmm = t.number("torque_Nmm", non_negative, "torque_Nmm >= 0");
         p.damping_ratio = t.number_or("damping_ratio", 0.01, [](double v) { return v >= 0 && v < 1; }, "0 <= damping_ratio < 1");
-        p.stated_backlash_mm = t.optional_number("backlash_mm", non_negative, "backlash_mm >= 0");
-        p.stated_backlash_loa_mm = t.optional_number("backlash_line_of_action_mm", non_negative, ">= 0");
+        p.stated_backlash_mm = t.optional_stated("backlash_mm", non_negative, "backlash_mm >= 0");
+        p.stated_backlash_loa_mm = t.optional_stated("backlash_line_of_action_mm", non_negative, ">= 0");
         p.backside_phase_rad = t.optional_number("backside_stiffness_phase_rad");
-        p.stated_transmission_ratio = t.optional_number("transmission_ratio", positive, "transmission_ratio > 0");
-        p.stated_contact_ratio = t.optional_number("contact_ratio", positive, "contact_ratio > 0");
+        p.stated_transmission_ratio = t.optional_stated("transmission_ratio", positive, "transmission_ratio > 0");
+        p.stated_contact_ratio = t.optional_stated("contact_ratio", positive, "contact_ratio > 0");
         t.finish();
     }
     c.config.pair.pinion = read_gear(root.table("pinion"), "pinion");
@@ -193,7 +252,10 @@ Case load_case(const std::string& path) {
         if (root.has(s)) (void)root.optional_table(s);
     root.finish();
 
+    check_blanks(c.config.pair, path);
     c.geometry = make_pair_geometry(c.config.pair, path);
+    check_span(c.config.pair.pinion, c.geometry.pinion, path);
+    check_span(c.config.pair.gear, c.geometry.gear, path);
     c.relief = c.config.relief.given ? resolve_relief(c.config.relief, c.geometry, path) : no_relief(c.geometry);
     return c;
 }

@@ -30,6 +30,11 @@ nlohmann::json gear_json(const GearGeometry& g, const RollAngles& ra, double r_s
             {"operating_pitch_thickness_mm", g.thickness_at(r_w)},
             {"tip_thickness_mm", g.tip_thickness},
             {"undercut", g.undercut},
+            {"inertia_kgm2", g.inertia},
+            {"inertia_source", g.inertia_from_blank ? "blank" : "given"},
+            {"blank_mass_kg", g.blank_mass},
+            {"blank_inertia_kgm2", g.blank_inertia},
+            {"density_kg_m3", g.density},
             {"fillet_interference", interference},
             {"roll_angle_deg", {{"sap", ra.sap * kDeg}, {"pitch", ra.pitch * kDeg}, {"tip", ra.tip * kDeg}}},
             {"roll_angle_rad", {{"sap", ra.sap}, {"pitch", ra.pitch}, {"tip", ra.tip}}}};
@@ -113,6 +118,9 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
     s << line("thickness on reference circle", p.s, w.s, "mm");
     s << line("thickness on operating pitch circle", p.thickness_at(g.r_w1), w.thickness_at(g.r_w2), "mm");
     s << line("tip thickness s_a", p.tip_thickness, w.tip_thickness, "mm");
+    s << line("rotary inertia used", p.inertia, w.inertia, p.inertia_from_blank || w.inertia_from_blank ? "kg m^2 (from the blank where not given)" : "kg m^2 (given)", 7);
+    s << line("blank inertia (section x width x density)", p.blank_inertia, w.blank_inertia, "kg m^2", 7);
+    s << line("blank mass", p.blank_mass, w.blank_mass, "kg", 5);
     s << line("roll angle at SAP", g.roll1.sap * kDeg, g.roll2.sap * kDeg, "deg");
     s << line("roll angle at operating pitch point", g.roll1.pitch * kDeg, g.roll2.pitch * kDeg, "deg");
     s << line("roll angle at tip", g.roll1.tip * kDeg, g.roll2.tip * kDeg, "deg");

@@ -1,7 +1,10 @@
 // Strict TOML table reader (see the header).
 #include <gearopt/io/toml_reader.hpp>
 
+#include <cctype>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <algorithm>
 #include <sstream>
@@ -75,6 +78,43 @@ std::optional<double> TableReader::optional_number(const std::string& key, const
     if (!std::isfinite(v)) throw input_error(file_, key_path(key), v, "the rule: must be finite");
     if (ok && !ok(v)) throw input_error(file_, key_path(key), v, "the rule: " + rule);
     return v;
+}
+
+namespace {
+/// Half a unit of the last digit of the number token that starts at `column` (1-based) of line `line` of
+/// `file`; 0 when the text cannot be read.
+double half_unit_of_token(const std::string& file, std::size_t line, std::size_t column) {
+    std::ifstream in(file);
+    std::string text;
+    for (std::size_t i = 0; i < line && std::getline(in, text); ++i) {}
+    if (!in || column == 0 || column > text.size()) return 0.0;
+    std::size_t e = column - 1;
+    while (e < text.size() && (std::isalnum(static_cast<unsigned char>(text[e])) || std::strchr("+-._", text[e]))) ++e;
+    std::string tok;
+    for (char ch : text.substr(column - 1, e - (column - 1)))
+        if (ch != '_') tok.push_back(ch);
+    const auto ep = tok.find_first_of("eE");
+    const std::string mant = tok.substr(0, ep);
+    int exponent = 0;
+    if (ep != std::string::npos) {
+        try {
+            exponent = std::stoi(tok.substr(ep + 1));
+        } catch (const std::exception&) {
+            return 0.0;
+        }
+    }
+    const auto dot = mant.find('.');
+    const int decimals = dot == std::string::npos ? 0 : static_cast<int>(mant.size() - dot - 1);
+    return 0.5 * std::pow(10.0, exponent - decimals);
+}
+}  // namespace
+
+std::optional<StatedValue> TableReader::optional_stated(const std::string& key, const std::function<bool(double)>& ok,
+                                                        const std::string& rule) {
+    const std::optional<double> v = optional_number(key, ok, rule);
+    if (!v) return std::nullopt;
+    const auto& src = table_->get(key)->source();
+    return StatedValue{*v, half_unit_of_token(file_, src.begin.line, src.begin.column)};
 }
 
 double TableReader::number(const std::string& key, const std::function<bool(double)>& ok, const std::string& rule) {

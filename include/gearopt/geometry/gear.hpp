@@ -19,6 +19,14 @@ namespace gearopt {
 /// Polar angle of a point measured clockwise from the +y axis (the tooth axis of the tooth frames) [rad].
 inline double polar_angle(const Eigen::Vector2d& p) { return std::atan2(p.x(), p.y()); }
 
+/// A value stated in a file (from a drawing or a paper) that the geometry recomputes and checks. `half_unit`
+/// is half a unit of its last printed digit (2.16 → 0.005): a stated value is correct when the model's
+/// figure rounds to it, so the check uses the digits it was given with, not a fixed tolerance.
+struct StatedValue {
+    double value = 0;
+    double half_unit = 0;  ///< 0: unknown digits (then only rounding-level differences pass)
+};
+
 /// One gear as the user gives it (the paper's Table 2 row, or an ISO-style rack description).
 struct GearInput {
     std::string name;               ///< "pinion" or "gear" (used in messages)
@@ -33,12 +41,15 @@ struct GearInput {
     double face_width_mm = 0;
     double youngs_modulus_MPa = 0;
     double poisson_ratio = 0;
-    double inertia_kgm2 = 0;
+    std::optional<double> inertia_kgm2;  ///< rotary inertia; computed from the blank when not given
     std::optional<double> mass_kg;
-    // Stated values that the geometry checks (warnings when they disagree):
-    std::optional<double> stated_thickness_mm;    ///< tooth thickness on the reference circle
-    std::optional<double> stated_base_radius_mm;
-    std::optional<double> stated_pitch_radius_mm;
+    double density_kg_m3 = 7850.0;
+    std::optional<double> span_measurement_mm;  ///< W_k when the shift was given as a span measurement
+    int span_teeth = 0;                         ///< its k       ///< of the blank (steel by default), for the inertia and mass from it
+    // Stated values that the geometry checks (warnings when they disagree beyond their printed digits):
+    std::optional<StatedValue> stated_thickness_mm;    ///< tooth thickness on the reference circle
+    std::optional<StatedValue> stated_base_radius_mm;
+    std::optional<StatedValue> stated_pitch_radius_mm;
 };
 
 /// Derived geometry of one gear.
@@ -55,6 +66,10 @@ struct GearGeometry {
     double tip_thickness = 0;         ///< [mm]
     bool undercut = false;
     double face_width = 0, E = 0, nu = 0, inertia = 0;
+    /// The blank as a solid: the 2D section (teeth of the real outline, bore removed) times face width and
+    /// density. Its inertia is used when none is given (inertia_from_blank).
+    double blank_mass = 0, blank_inertia = 0, density = 0;
+    bool inertia_from_blank = false;
     double gamma_form = 0;            ///< fillet parameter at the junction (α unless undercut)
 
     /// Polar half-angle of the involute at radius R (rad from the tooth centre line). R ≥ r_b.
@@ -79,11 +94,11 @@ struct PairInput {
     double centre_distance_mm = 0;
     double torque_Nmm = 0;                         ///< pinion torque T_g1
     double damping_ratio = 0.01;
-    std::optional<double> stated_backlash_mm;        ///< circumferential, checked
-    std::optional<double> stated_backlash_loa_mm;    ///< 2b on the line of action, checked
-    std::optional<double> backside_phase_rad;        ///< overrides eq. 9's phase from the geometry
-    std::optional<double> stated_transmission_ratio;
-    std::optional<double> stated_contact_ratio;
+    std::optional<StatedValue> stated_backlash_mm;        ///< circumferential, checked
+    std::optional<StatedValue> stated_backlash_loa_mm;    ///< 2b on the line of action, checked
+    std::optional<double> backside_phase_rad;             ///< overrides eq. 9's phase from the geometry
+    std::optional<StatedValue> stated_transmission_ratio;
+    std::optional<StatedValue> stated_contact_ratio;
 };
 
 /// Roll angles of one gear at the start of active profile, the operating pitch point and the tip.
@@ -126,6 +141,22 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where);
 /// Refuses a pair that the contact analysis cannot handle (contact ratio < 1, fillet interference,
 /// undercut): throws InputError naming the figure.
 void require_analysable(const PairGeometry& g, const std::string& where);
+
+/// Area [mm²] and polar second moment about the axis [mm⁴] of gear `gear_index`'s section: every tooth of
+/// the generated outline (root land, fillets, involutes, tip land) minus the bore.
+struct SectionProperties {
+    double area_mm2 = 0, polar_moment_mm4 = 0;
+};
+SectionProperties section_properties(const PairGeometry& g, int gear_index);
+
+/// Profile shift x·m [mm] that gives the tooth thickness `s_mm` on the reference circle,
+/// s = m (π/2 + 2 x tan α) (docs/theory.md, gear geometry).
+double shift_from_thickness_mm(double s_mm, double module_mm, double pressure_angle_rad);
+/// Profile shift x·m [mm] from the span measurement W_k over k teeth,
+/// W_k = m cos α [π (k − 0.5) + z inv α] + 2 x m sin α.
+double shift_from_span_mm(double span_mm, int k, int z, double module_mm, double pressure_angle_rad);
+/// Radius where the anvils of a span measurement W touch the flanks: sqrt(r_b² + (W/2)²).
+inline double span_contact_radius_mm(double span_mm, double rb_mm) { return std::hypot(rb_mm, 0.5 * span_mm); }
 
 /// inv t = tan t − t.
 double involute_function(double t);

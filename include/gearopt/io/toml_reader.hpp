@@ -3,6 +3,7 @@
 #pragma once
 
 #include <gearopt/common/error.hpp>
+#include <gearopt/geometry/gear.hpp>
 
 #include <functional>
 #include <optional>
@@ -27,6 +28,10 @@ public:
                                           const std::string& rule = "");
     double number_or(const std::string& key, double fallback, const std::function<bool(double)>& rule_ok = {},
                      const std::string& rule = "");
+    /// Optional number with the resolution of its printed digits (half a unit of the last digit, read from
+    /// the file's text: "2.16" → 0.005, "470000" → 0.5, "1.5e3" → 50). For stated values that are checked.
+    std::optional<StatedValue> optional_stated(const std::string& key, const std::function<bool(double)>& rule_ok = {},
+                                               const std::string& rule = "");
     /// Required integer.
     long long integer(const std::string& key, const std::function<bool(long long)>& rule_ok = {},
                       const std::string& rule = "");
