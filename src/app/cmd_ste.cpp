@@ -8,6 +8,7 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 #include <gearopt/io/report.hpp>
+#include <gearopt/io/stiffness_report.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -56,9 +57,13 @@ int run_ste(const SteOptions& o) {
         throw NumericalError(std::to_string(e.failed_positions) + " mesh positions did not converge in the load sharing");
     const contact::SteSummary s = contact::summarize(model, e);
     const io::SteTiming timing{build.compliance_seconds, build.compliance_cached, ms[ms.size() / 2], 15};
-    std::cout << io::ste_report(model, s, timing);
+    std::optional<contact::ToothPairStiffness> pair_stiffness;
+    if (torque > 0) pair_stiffness = contact::tooth_pair_stiffness(model, torque);
+    const contact::IsoStiffness iso = contact::iso6336_stiffness(c.geometry);
+    std::cout << io::ste_report(model, s, timing) << io::stiffness_report(pair_stiffness, iso);
 
     nlohmann::json j = io::ste_json(model, relief, torque, e, s, timing);
+    j["tooth_pair_stiffness"] = io::stiffness_json(pair_stiffness, iso);
     j["config"] = o.config;
     io::write_text(out.file("ste.json"), j.dump(2) + "\n");
     io::write_text(out.file("ste.csv"), io::ste_csv(model, e));

@@ -1,0 +1,17 @@
+// The tooth-pair stiffness block of ste.json and of the printed STE sheet (model beside ISO 6336-1).
+#pragma once
+
+#include <gearopt/contact/stiffness.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+
+namespace gearopt::io {
+
+/// `model` is empty at zero torque (nothing carries load); the ISO values need only the geometry.
+nlohmann::json stiffness_json(const std::optional<contact::ToothPairStiffness>& model, const contact::IsoStiffness& iso);
+std::string stiffness_report(const std::optional<contact::ToothPairStiffness>& model, const contact::IsoStiffness& iso);
+
+}  // namespace gearopt::io
