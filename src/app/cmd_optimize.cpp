@@ -79,8 +79,14 @@ int run_optimize(const OptimizeOptions& o) {
     const opt::GearReliefProblem& problem = *nominal;
     std::shared_ptr<const reliability::RobustReliefProblem> robust;
     if (s.robust) robust = std::make_shared<const reliability::RobustReliefProblem>(nominal, *s.robust);
-    const opt::Problem& target = robust ? static_cast<const opt::Problem&>(*robust) : problem;
-    const std::string objective_name = robust ? "robust_mean_plus_k_std" : opt::to_string(s.objective);
+    std::shared_ptr<const opt::LoadRangeProblem> load_range;
+    if (s.load_range) load_range = std::make_shared<const opt::LoadRangeProblem>(nominal, *s.load_range);
+    const opt::Problem& target = robust       ? static_cast<const opt::Problem&>(*robust)
+                                 : load_range ? static_cast<const opt::Problem&>(*load_range)
+                                              : problem;
+    const std::string objective_name = robust       ? "robust_mean_plus_k_std"
+                                       : load_range ? "load_range_" + opt::to_string(s.load_range->statistic)
+                                                    : opt::to_string(s.objective);
     const contact::MeshModel& model = *build.model;
 
     // Baseline: the unmodified pair (one exact evaluation).
@@ -124,6 +130,12 @@ int run_optimize(const OptimizeOptions& o) {
         if (!robust_value) throw NumericalError("the robust objective of the optimum failed on re-evaluation");
         objective_value = robust->objective_of(*robust_value);
     }
+    std::optional<std::vector<double>> level_pp;
+    if (load_range) {
+        level_pp = load_range->per_level(best_x);
+        if (!level_pp) throw NumericalError("the load-range objective of the optimum failed on re-evaluation");
+        objective_value = load_range->combine(*level_pp);
+    }
     if (objective_value != best)
         throw NumericalError("certification failed: re-evaluation gave " + io::num(objective_value, 17) + " instead of " +
                              io::num(best, 17));
@@ -132,7 +144,8 @@ int run_optimize(const OptimizeOptions& o) {
         if (h.surrogate) predictions += h.surrogate->novel_candidates;
     // + baseline and final re-evaluation; a robust evaluation is M exact STE evaluations
     const std::size_t exact = recorder.evaluations() + 2;
-    const std::size_t ste_evaluations = recorder.evaluations() * (robust ? s.robust->samples : 1) + 2;
+    const std::size_t ste_evaluations =
+        recorder.evaluations() * (robust ? s.robust->samples : load_range ? s.load_range->levels : 1) + 2;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     const double reduction = 100.0 * (1.0 - fin.peak_to_peak_um / base_sum.peak_to_peak_um);
 
@@ -158,6 +171,10 @@ int run_optimize(const OptimizeOptions& o) {
                        {"std_um", robust_value->std_um}, {"tol_mag_um", s.robust->tolerance.mag_tol_um},
                        {"tol_roll_deg", s.robust->tolerance.roll_tol_deg}, {"within", s.robust->tolerance.within}};
     }
+    if (load_range)
+        j["load_range"] = {{"statistic", opt::to_string(s.load_range->statistic)}, {"from", s.load_range->from},
+                           {"to", s.load_range->to}, {"levels", s.load_range->levels}, {"weights", s.load_range->weights},
+                           {"torque_Nmm", load_range->torques_Nmm()}, {"peak_to_peak_um", *level_pp}};
     j["ste_evaluations"] = static_cast<long long>(ste_evaluations);
     j["ste_peak_to_peak_um"] = fin.peak_to_peak_um;
     j["ste_mean_um"] = fin.mean_um;

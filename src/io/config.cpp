@@ -198,7 +198,8 @@ void check_span(const GearInput& in, const GearGeometry& g, const std::string& p
 
 const std::vector<std::string>& known_sections() {
     static const std::vector<std::string> s{"case", "pair", "pinion", "gear", "relief", "fem", "contact",
-                                            "optimizer", "surrogate", "polish", "robust", "dynamics", "reliability"};
+                                            "optimizer", "surrogate", "polish", "robust", "dynamics", "reliability",
+                                            "load_range"};
     return s;
 }
 
@@ -223,7 +224,7 @@ Case load_case(const std::string& path) {
         if (std::find(ks.begin(), ks.end(), key) == ks.end())
             throw input_error(path, key, v.is_table() ? "(a table)" : "(a value)",
                               "the rule: unknown section (known: case, pair, pinion, gear, relief, fem, contact, "
-                              "optimizer, surrogate, polish, robust, dynamics, reliability)");
+                              "optimizer, surrogate, polish, robust, dynamics, reliability, load_range)");
         if (!v.is_table()) throw input_error(path, key, "(a value)", "the rule: must be a table [" + key + "]");
     }
     if (auto t = root.optional_table("case")) {

@@ -38,9 +38,12 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         TableReader r(f, *t, "optimizer");
         s.strategy = r.string_or("strategy", "surrogate", {"ga", "surrogate"}) == "ga" ? Strategy::ga : Strategy::surrogate;
         s.polish = r.boolean_or("polish", true);
-        s.objective = r.string_or("objective", "peak_to_peak", {"peak_to_peak", "harmonics"}) == "peak_to_peak"
-                          ? opt::GearObjective::peak_to_peak
-                          : opt::GearObjective::harmonics;
+        const std::string objective = r.string_or("objective", "peak_to_peak", {"peak_to_peak", "harmonics", "load_range"});
+        s.objective = objective == "harmonics" ? opt::GearObjective::harmonics : opt::GearObjective::peak_to_peak;
+        if (objective == "load_range") {
+            s.load_range = read_load_range_settings(config);
+            if (!s.load_range) throw InputError(f + ": optimizer.objective = \"load_range\" needs a [load_range] section");
+        }
         s.shape = r.string_or("relief_type", to_string(s.shape), {"linear", "parabolic"}) == "linear" ? ReliefShape::linear
                                                                                                        : ReliefShape::parabolic;
         s.max_magnitude_um = r.number_or("max_magnitude_um", 40.0, [](double v) { return v > 0 && v <= 500; },
@@ -106,6 +109,10 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                 "the rule: the robust objective is built on the peak-to-peak");
         s.robust = rs;
     }
+    if (config.document["load_range"].as_table() && !s.load_range)
+        throw InputError(f + ": [load_range] is read only with [optimizer] objective = \"load_range\"");
+    require(!(s.load_range && s.robust), f, "optimizer.objective", "\"load_range\"",
+            "the rule: the load-range and the robust objectives cannot be combined (remove [robust])");
     s.surrogate.ga = s.ga;
     require(s.surrogate.exact_per_generation <= s.ga.n_pop - 1, f, "surrogate.exact_per_generation",
             s.surrogate.exact_per_generation, "the rule: at most population − 1 = " + std::to_string(s.ga.n_pop - 1));

@@ -117,6 +117,25 @@ std::optional<StatedValue> TableReader::optional_stated(const std::string& key, 
     return StatedValue{*v, half_unit_of_token(file_, src.begin.line, src.begin.column)};
 }
 
+std::optional<std::vector<double>> TableReader::optional_number_array(const std::string& key,
+                                                                     const std::function<bool(double)>& ok,
+                                                                     const std::string& rule) {
+    const toml::node* node = get(key, false);
+    if (!node) return std::nullopt;
+    const toml::array* a = node->as_array();
+    if (!a) throw input_error(file_, key_path(key), describe(*node), "the rule: must be an array of numbers");
+    std::vector<double> out;
+    for (const auto& e : *a) {
+        std::optional<double> v;
+        if (auto f = e.as_floating_point()) v = f->get();
+        else if (auto i = e.as_integer()) v = static_cast<double>(i->get());
+        if (!v || !std::isfinite(*v)) throw input_error(file_, key_path(key), describe(e), "the rule: must be a finite number");
+        if (ok && !ok(*v)) throw input_error(file_, key_path(key), *v, "the rule: " + rule);
+        out.push_back(*v);
+    }
+    return out;
+}
+
 double TableReader::number(const std::string& key, const std::function<bool(double)>& ok, const std::string& rule) {
     get(key, true);
     return *optional_number(key, ok, rule);

@@ -5,6 +5,7 @@
 #include <gearopt/io/config.hpp>
 #include <gearopt/optimize/binary_ga.hpp>
 #include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/optimize/load_range_problem.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
 #include <gearopt/reliability/robust.hpp>
@@ -30,7 +31,12 @@ struct OptimizeSettings {
     /// [robust]: optimise mean + k·std of the peak-to-peak under the tolerance model (common random
     /// numbers, M samples per design) instead of the nominal objective.
     std::optional<reliability::RobustSettings> robust;
+    /// [optimizer] objective = "load_range" with [load_range]: the peak-to-peak over a range of loads.
+    std::optional<opt::LoadRangeSettings> load_range;
 };
+
+/// Reads [load_range] (from, to, levels, statistic, weights); nullopt without the section.
+std::optional<opt::LoadRangeSettings> read_load_range_settings(const CaseConfig& config);
 
 /// Reads and validates the sections; absent keys keep their defaults. Errors name the file, key,
 /// value and rule (InputError).

@@ -32,6 +32,10 @@ public:
     /// the file's text: "2.16" → 0.005, "470000" → 0.5, "1.5e3" → 50). For stated values that are checked.
     std::optional<StatedValue> optional_stated(const std::string& key, const std::function<bool(double)>& rule_ok = {},
                                                const std::string& rule = "");
+    /// Optional array of numbers, each checked by `rule_ok`.
+    std::optional<std::vector<double>> optional_number_array(const std::string& key,
+                                                             const std::function<bool(double)>& rule_ok = {},
+                                                             const std::string& rule = "");
     /// Required integer.
     long long integer(const std::string& key, const std::function<bool(long long)>& rule_ok = {},
                       const std::string& rule = "");
