@@ -50,7 +50,7 @@ TEST_CASE("optimize with the load-range objective: certified per-level peak-to-p
     for (size_t i = 0; i < 3; ++i) CHECK(std::abs(h["designs"][1]["peak_to_peak_um"][i].get<double>() - pp[i]) <= 1e-9 * pp[i]);
 }
 
-TEST_CASE("optimize: bad [load_range] values exit 2 and write nothing", "[app][cli][optimize][load-range][input]") {
+TEST_CASE("optimize: bad load_range values exit 2 and write nothing", "[app][cli][optimize][load-range][input]") {
     test::TempDir tmp;
     struct Bad {
         std::string section, message;
