@@ -87,8 +87,10 @@ nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g) {
 }
 
 std::string relief_units_table(const ReliefDesign& d, const PairGeometry& g) {
-    std::string s = "           L_Ca [mm]  d_ts [mm]   L_Cf [mm]  d_rs [mm]   (relief lengths on the line of action, start diameters)\n";
     char b[200];
+    std::snprintf(b, sizeof b, "  %-8s %10s %10s %11s %10s   (lengths on the line of action, start diameters)\n", "",
+                  "L_Ca [mm]", "d_ts [mm]", "L_Cf [mm]", "d_rs [mm]");
+    std::string s = b;
     for (int k = 0; k < 2; ++k) {
         const ReliefStartForms u = k == 0 ? start_forms(d.pinion, g.pinion, g.roll1) : start_forms(d.gear, g.gear, g.roll2);
         std::snprintf(b, sizeof b, "  %-8s %10.4f %10.4f %11.4f %10.4f\n", k == 0 ? "pinion" : "gear", u.tip_length_mm,
