@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 namespace gearopt::io {
 
@@ -22,6 +23,49 @@ namespace {
 
 auto positive = [](double v) { return v > 0; };
 auto non_negative = [](double v) { return v >= 0; };
+
+/// The profile shift in one of the forms a drawing gives: x·m, x, the tooth thickness on the reference
+/// circle, or a span measurement over k teeth (docs/theory.md, gear geometry). Exactly one.
+void read_profile_shift(TableReader& t, const std::string& name, GearInput& g) {
+    const char* keys[] = {"addendum_modification_mm", "profile_shift_coefficient", "reference_thickness_mm",
+                          "span_measurement_mm"};
+    std::string given;
+    int n = 0;
+    for (const char* k : keys)
+        if (t.has(k)) given += std::string(n++ ? ", " : "") + k;
+    if (n != 1)
+        throw InputError(t.file() + ": [" + name +
+                         "] needs exactly one of addendum_modification_mm (x·m), profile_shift_coefficient (x), "
+                         "reference_thickness_mm (s on the reference circle) and span_measurement_mm (W_k, with "
+                         "span_teeth) (given: " + (n ? given : std::string("none")) + ")");
+    const double m = g.module_mm, alpha = g.pressure_angle_deg * std::numbers::pi / 180.0;
+    if (!t.has("span_measurement_mm") && t.has("span_teeth"))
+        throw input_error(t.file(), name + ".span_teeth", "(given)", "the rule: span_teeth goes with span_measurement_mm only");
+    for (const char* k : keys)
+        if (t.has(k)) g.shift_key = k;  // the key named in later messages about the shift
+    if (t.has("addendum_modification_mm"))
+        g.profile_shift_mm = t.number("addendum_modification_mm", [](double v) { return std::abs(v) < 1e3; }, "|value| < 1000");
+    else if (t.has("profile_shift_coefficient"))
+        g.profile_shift_mm = m * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; }, "-3 <= x <= 3");
+    else if (t.has("reference_thickness_mm")) {
+        const double s = t.number("reference_thickness_mm", positive, "reference_thickness_mm > 0");
+        g.profile_shift_mm = shift_from_thickness_mm(s, m, alpha);
+        require(std::abs(g.profile_shift_mm / m) <= 3, t.file(), name + ".reference_thickness_mm", s,
+                "the rule: the profile shift it implies, x = " + std::to_string(g.profile_shift_mm / m) +
+                    ", must lie in -3 <= x <= 3");
+    } else {
+        const int z = g.teeth;
+        const int k = static_cast<int>(t.integer("span_teeth", [z](long long v) { return v >= 2 && v < z; },
+                                                 "2 <= span_teeth < teeth"));
+        const double w = t.number("span_measurement_mm", positive, "span_measurement_mm > 0");
+        g.profile_shift_mm = shift_from_span_mm(w, k, z, m, alpha);
+        require(std::abs(g.profile_shift_mm / m) <= 3, t.file(), name + ".span_measurement_mm", w,
+                "the rule: the profile shift it implies, x = " + std::to_string(g.profile_shift_mm / m) +
+                    ", must lie in -3 <= x <= 3");
+        g.span_measurement_mm = w;
+        g.span_teeth = k;
+    }
+}
 
 GearInput read_gear(TableReader t, const std::string& name) {
     GearInput g;
@@ -31,15 +75,8 @@ GearInput read_gear(TableReader t, const std::string& name) {
     g.module_mm = t.number("module_mm", [](double v) { return v >= 0.01 && v <= 100; }, "0.01 <= module_mm <= 100");
     g.pressure_angle_deg = t.number("pressure_angle_deg", [](double v) { return v >= 10 && v <= 35; },
                                     "10 <= pressure_angle_deg <= 35");
-    const bool has_mm = t.has("addendum_modification_mm"), has_x = t.has("profile_shift_coefficient");
-    if (has_mm == has_x)
-        throw InputError(t.file() + ": [" + name +
-                         "] needs exactly one of addendum_modification_mm (x·m) and profile_shift_coefficient (x)");
-    g.profile_shift_mm = has_mm ? t.number("addendum_modification_mm", [](double v) { return std::abs(v) < 1e3; }, "|value| < 1000")
-                                : g.module_mm * t.number("profile_shift_coefficient", [](double v) { return std::abs(v) <= 3; },
-                                                         "-3 <= x <= 3");
+    read_profile_shift(t, name, g);
     const double m = g.module_mm;
-    g.shift_key = has_mm ? "addendum_modification_mm" : "profile_shift_coefficient";
     g.face_width_mm = t.number("face_width_mm", [m](double v) { return v >= 0.01 * m && v <= 1000 * m; },
                                "0.01 module_mm <= face_width_mm <= 1000 module_mm");
     g.hob_tip_radius_mm = t.number("hob_tip_radius_mm", non_negative, "hob_tip_radius_mm >= 0");
@@ -65,33 +102,115 @@ GearInput read_gear(TableReader t, const std::string& name) {
     g.youngs_modulus_MPa = t.number("youngs_modulus_MPa", [](double v) { return v >= 100 && v <= 1.2e6; },
                                     "100 <= youngs_modulus_MPa <= 1.2e6 (soft polymers to diamond)");
     g.poisson_ratio = t.number("poisson_ratio", [](double v) { return v > 0 && v < 0.5; }, "0 < poisson_ratio < 0.5");
-    g.inertia_kgm2 = t.number("inertia_kgm2", positive, "inertia_kgm2 > 0");
+    g.inertia_kgm2 = t.optional_number("inertia_kgm2", positive, "inertia_kgm2 > 0");
     g.mass_kg = t.optional_number("mass_kg", positive, "mass_kg > 0");
-    g.stated_thickness_mm = t.optional_number("thickness_mm", positive, "thickness_mm > 0");
-    g.stated_base_radius_mm = t.optional_number("base_radius_mm", positive, "base_radius_mm > 0");
-    g.stated_pitch_radius_mm = t.optional_number("pitch_radius_mm", positive, "pitch_radius_mm > 0");
+    g.density_kg_m3 = t.number_or("density_kg_m3", g.density_kg_m3, [](double v) { return v >= 500 && v <= 25000; },
+                                  "500 <= density_kg_m3 <= 25000 (kg per cubic metre; steel 7850)");
+    g.stated_thickness_mm = t.optional_stated("thickness_mm", positive, "thickness_mm > 0");
+    g.stated_base_radius_mm = t.optional_stated("base_radius_mm", positive, "base_radius_mm > 0");
+    g.stated_pitch_radius_mm = t.optional_stated("pitch_radius_mm", positive, "pitch_radius_mm > 0");
     require(g.inner_diameter_mm < g.outer_diameter_mm, t.file(), name + ".inner_diameter_mm", g.inner_diameter_mm,
             "the rule: inner_diameter_mm < outer_diameter_mm");
     t.finish();
     return g;
 }
 
-FlankRelief read_flank(TableReader t) {
-    FlankRelief f;
-    f.tip_start_roll = t.number("tip_start_roll_deg", non_negative, "tip_start_roll_deg >= 0") * kRadPerDeg;
+/// The keys of one start in its three forms: roll angle, length on the line of action, diameter.
+struct StartKeys {
+    const char *roll, *length, *diameter;
+};
+constexpr StartKeys kTipKeys{"tip_start_roll_deg", "tip_length_mm", "tip_start_diameter_mm"};
+constexpr StartKeys kRootKeys{"root_start_roll_deg", "root_length_mm", "root_start_diameter_mm"};
+
+const char* key_of(const StartKeys& k, StartForm f) {
+    return f == StartForm::roll_deg ? k.roll : f == StartForm::length_mm ? k.length : k.diameter;
+}
+
+/// Exactly one of the three forms of a start; `has` and `get` read the file's table.
+template <class Has, class Get>
+ReliefStart read_start(const StartKeys& k, const std::string& file, const std::string& table, Has has, Get get) {
+    const StartForm forms[3] = {StartForm::roll_deg, StartForm::length_mm, StartForm::diameter_mm};
+    std::string given;
+    int n = 0;
+    ReliefStart s;
+    for (StartForm f : forms)
+        if (has(key_of(k, f))) {
+            given += std::string(n++ ? ", " : "") + key_of(k, f);
+            s.form = f;
+        }
+    if (n != 1)
+        throw InputError(file + ": [" + table + "] needs exactly one of " + k.roll + ", " + k.length + " and " +
+                         k.diameter + " (given: " + (n ? given : std::string("none")) + ")");
+    s.value = get(key_of(k, s.form));
+    return s;
+}
+
+FlankReliefInput read_flank(TableReader t, const std::string& table) {
+    FlankReliefInput f;
+    auto has = [&](const char* key) { return t.has(key); };
+    auto get = [&](const char* key) { return t.number(key, non_negative, std::string(key) + " >= 0"); };
+    f.tip = read_start(kTipKeys, t.file(), table, has, get);
     f.tip_mag_um = t.number("tip_mag_um", non_negative, "tip_mag_um >= 0 (a negative relief is excess material)");
-    f.root_start_roll = t.number("root_start_roll_deg", non_negative, "root_start_roll_deg >= 0") * kRadPerDeg;
+    f.root = read_start(kRootKeys, t.file(), table, has, get);
     f.root_mag_um = t.number("root_mag_um", non_negative, "root_mag_um >= 0 (a negative relief is excess material)");
-    // root_end_roll_deg is derived (start of active profile); accepted when it matches, for result files.
+    // Derived values (echoed by every output), accepted for result files: root_end_roll_deg (start of active
+    // profile) and tip_roll_deg.
     t.optional_number("root_end_roll_deg");
+    t.optional_number("tip_roll_deg");
     t.finish();
     return f;
+}
+
+/// Checks a start given as a length or a diameter against its range in that unit and converts it.
+double resolve_start(const ReliefStart& s, bool tip, const GearGeometry& gg, const RollAngles& ra,
+                     const std::string& where, const std::string& table) {
+    const StartKeys& k = tip ? kTipKeys : kRootKeys;
+    const std::string key = table + "." + key_of(k, s.form);
+    constexpr double tol = 1e-9;
+    auto check = [&](double lo, double hi, const char* what) {
+        std::ostringstream r;
+        r.precision(9);
+        r << "the allowed range [" << lo << ", " << hi << "] mm (" << what << ")";
+        require(s.value >= lo - tol && s.value <= hi + tol, where, key, s.value, r.str());
+    };
+    const double d_pitch = 2.0 * gg.radius_at_roll(ra.pitch);
+    if (s.form == StartForm::length_mm)
+        check(0.0, gg.rb * (tip ? ra.tip - ra.pitch : ra.pitch - ra.sap),
+              tip ? "on the line of action from the tip to the operating pitch point"
+                  : "on the line of action from the start of active profile to the operating pitch point");
+    if (s.form == StartForm::diameter_mm) {
+        if (tip) check(d_pitch, 2.0 * gg.radius_at_roll(ra.tip), "from the operating pitch diameter to the tip diameter");
+        else check(2.0 * gg.radius_at_roll(ra.sap), d_pitch, "from the start of active profile to the operating pitch diameter");
+    }
+    return start_roll(s, tip, gg, ra);
+}
+
+/// Unequal face widths are refused: the 2D model has one width for the contact and both bodies, and the
+/// overhang of a wider gear stiffens its body by an amount a plane model cannot give.
+void check_blanks(const PairInput& p, const std::string& path) {
+    require(p.pinion.face_width_mm == p.gear.face_width_mm, path, "gear.face_width_mm", p.gear.face_width_mm,
+            "the rule: must equal pinion.face_width_mm = " + std::to_string(p.pinion.face_width_mm) +
+                ": unequal face widths are not modelled (the plane-strain model has one width for the contact and "
+                "both bodies, and a wider gear's overhang stiffens its body by an amount it cannot give); give both "
+                "gears the common (contact) width");
+}
+
+/// The anvils of a span measurement must touch the involute, between the form and the tip circles.
+void check_span(const GearInput& in, const GearGeometry& g, const std::string& path) {
+    if (!in.span_measurement_mm) return;
+    const double rM = span_contact_radius_mm(*in.span_measurement_mm, g.rb);
+    std::ostringstream r;
+    r.precision(6);
+    r << "the rule: the anvils over " << in.span_teeth << " teeth touch the flanks at r = " << rM
+      << " mm, which must lie on the involute, between the form circle r_Ff = " << g.r_form
+      << " mm and the tip circle r_a = " << g.ra << " mm (choose another span_teeth)";
+    require(rM >= g.r_form && rM <= g.ra, path, in.name + ".span_measurement_mm", *in.span_measurement_mm, r.str());
 }
 }  // namespace
 
 const std::vector<std::string>& known_sections() {
     static const std::vector<std::string> s{"case", "pair", "pinion", "gear", "relief", "fem", "contact",
-                                            "optimizer", "surrogate", "polish", "robust", "dynamics"};
+                                            "optimizer", "surrogate", "polish", "robust", "dynamics", "load_range"};
     return s;
 }
 
@@ -99,8 +218,8 @@ ReliefInput read_relief(TableReader& t) {
     ReliefInput r;
     r.given = true;
     r.shape = t.string("type", {"linear", "parabolic"}) == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
-    r.pinion = read_flank(t.table("pinion"));
-    r.gear = read_flank(t.table("gear"));
+    r.pinion = read_flank(t.table("pinion"), t.key_path("pinion"));
+    r.gear = read_flank(t.table("gear"), t.key_path("gear"));
     t.finish();
     return r;
 }
@@ -116,7 +235,7 @@ Case load_case(const std::string& path) {
         if (std::find(ks.begin(), ks.end(), key) == ks.end())
             throw input_error(path, key, v.is_table() ? "(a table)" : "(a value)",
                               "the rule: unknown section (known: case, pair, pinion, gear, relief, fem, contact, "
-                              "optimizer, surrogate, polish, robust, dynamics)");
+                              "optimizer, surrogate, polish, robust, dynamics, load_range)");
         if (!v.is_table()) throw input_error(path, key, "(a value)", "the rule: must be a table [" + key + "]");
     }
     if (auto t = root.optional_table("case")) {
@@ -130,11 +249,11 @@ Case load_case(const std::string& path) {
         p.centre_distance_mm = t.number("centre_distance_mm", positive, "centre_distance_mm > 0");
         p.torque_Nmm = t.number("torque_Nmm", positive, "torque_Nmm > 0 (the STE and the mesh stiffness need a load)");
         p.damping_ratio = t.number_or("damping_ratio", 0.01, [](double v) { return v >= 0 && v < 1; }, "0 <= damping_ratio < 1");
-        p.stated_backlash_mm = t.optional_number("backlash_mm", non_negative, "backlash_mm >= 0");
-        p.stated_backlash_loa_mm = t.optional_number("backlash_line_of_action_mm", non_negative, ">= 0");
+        p.stated_backlash_mm = t.optional_stated("backlash_mm", non_negative, "backlash_mm >= 0");
+        p.stated_backlash_loa_mm = t.optional_stated("backlash_line_of_action_mm", non_negative, ">= 0");
         p.backside_phase_rad = t.optional_number("backside_stiffness_phase_rad");
-        p.stated_transmission_ratio = t.optional_number("transmission_ratio", positive, "transmission_ratio > 0");
-        p.stated_contact_ratio = t.optional_number("contact_ratio", positive, "contact_ratio > 0");
+        p.stated_transmission_ratio = t.optional_stated("transmission_ratio", positive, "transmission_ratio > 0");
+        p.stated_contact_ratio = t.optional_stated("contact_ratio", positive, "contact_ratio > 0");
         t.finish();
     }
     c.config.pair.pinion = read_gear(root.table("pinion"), "pinion");
@@ -145,12 +264,12 @@ Case load_case(const std::string& path) {
         if (root.has(s)) (void)root.optional_table(s);
     root.finish();
 
+    check_blanks(c.config.pair, path);
     c.geometry = make_pair_geometry(c.config.pair, path);
+    check_span(c.config.pair.pinion, c.geometry.pinion, path);
+    check_span(c.config.pair.gear, c.geometry.gear, path);
     if (c.config.relief.given) {
-        c.relief.shape = c.config.relief.shape;
-        c.relief.pinion = c.config.relief.pinion;
-        c.relief.gear = c.config.relief.gear;
-        validate_relief(c.relief, c.geometry, path);
+        c.relief = resolve_relief(c.config.relief, c.geometry, path);
         for (auto& w : relief_warnings(c.relief, c.geometry, "relief")) c.geometry.warnings.push_back(std::move(w));
     } else {
         c.relief = no_relief(c.geometry);
@@ -164,6 +283,24 @@ void validate_stage_sections(const CaseConfig& config) {
     (void)read_evaluator_settings(config);
     (void)read_optimize_settings(config);
     (void)read_dynamics_settings(config);
+}
+
+ReliefDesign resolve_relief(const ReliefInput& r, const PairGeometry& g, const std::string& where) {
+    ReliefDesign d;
+    d.shape = r.shape;
+    for (int k = 0; k < 2; ++k) {
+        const FlankReliefInput& in = k == 0 ? r.pinion : r.gear;
+        const GearGeometry& gg = k == 0 ? g.pinion : g.gear;
+        const RollAngles& ra = k == 0 ? g.roll1 : g.roll2;
+        const std::string table = k == 0 ? "relief.pinion" : "relief.gear";
+        FlankRelief& f = k == 0 ? d.pinion : d.gear;
+        f.tip_start_roll = resolve_start(in.tip, true, gg, ra, where, table);
+        f.tip_mag_um = in.tip_mag_um;
+        f.root_start_roll = resolve_start(in.root, false, gg, ra, where, table);
+        f.root_mag_um = in.root_mag_um;
+    }
+    validate_relief(d, g, where);
+    return d;
 }
 
 nlohmann::json read_json_file(const std::string& path) {
@@ -241,17 +378,25 @@ ReliefDesign relief_of_result(const std::string& path, const PairGeometry& geome
     const nlohmann::json type = r.contains("type") ? r["type"] : nlohmann::json();
     if (!type.is_string() || (type != "linear" && type != "parabolic"))
         throw input_error(path, "relief.type", type.dump(), "the rule: must be \"linear\" or \"parabolic\"");
-    ReliefDesign d;
-    d.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
+    ReliefInput ri;
+    ri.shape = type == "linear" ? ReliefShape::linear : ReliefShape::parabolic;
     for (int k = 0; k < 2; ++k) {
         const std::string gear = k == 0 ? "pinion" : "gear";
         if (!r.contains(gear)) throw InputError(path + ": relief." + gear + " is missing");
-        FlankRelief& f = k == 0 ? d.pinion : d.gear;
-        f.tip_start_roll = number(r[gear], gear, "tip_start_roll_deg") * kRadPerDeg;
-        f.tip_mag_um = number(r[gear], gear, "tip_mag_um");
-        f.root_start_roll = number(r[gear], gear, "root_start_roll_deg") * kRadPerDeg;
-        f.root_mag_um = number(r[gear], gear, "root_mag_um");
+        const auto& o = r[gear];
+        FlankReliefInput& f = k == 0 ? ri.pinion : ri.gear;
+        // A result file echoes every start in all three forms; the roll angle is the one read then.
+        auto start = [&](const StartKeys& keys) {
+            if (o.is_object() && o.contains(keys.roll)) return ReliefStart{StartForm::roll_deg, number(o, gear, keys.roll)};
+            return read_start(keys, path, "relief." + gear, [&](const char* key) { return o.is_object() && o.contains(key); },
+                              [&](const char* key) { return number(o, gear, key); });
+        };
+        f.tip = start(kTipKeys);
+        f.tip_mag_um = number(o, gear, "tip_mag_um");
+        f.root = start(kRootKeys);
+        f.root_mag_um = number(o, gear, "root_mag_um");
     }
+    ReliefDesign d = resolve_relief(ri, geometry, path);
     return d;
 }
 }  // namespace
@@ -267,11 +412,8 @@ ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geome
         TableReader t = root.table("relief");
         ReliefInput ri = read_relief(t);
         root.finish();
-        d.shape = ri.shape;
-        d.pinion = ri.pinion;
-        d.gear = ri.gear;
+        d = resolve_relief(ri, geometry, path);
     }
-    validate_relief(d, geometry, path);
     return d;
 }
 

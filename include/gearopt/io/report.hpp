@@ -20,6 +20,10 @@ nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
 /// Parses a JSON file (a result.json); a missing file or bad JSON is an InputError naming the file.
 nlohmann::json read_json_file(const std::string& path);
 
+/// Relief lengths on the line of action and start diameters of both flanks (the rows printed beside the
+/// roll angles of the paper's Table 5).
+std::string relief_units_table(const ReliefDesign& d, const PairGeometry& g);
+
 /// The human-readable calculation sheet.
 std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, const std::string& title);
 
