@@ -204,6 +204,20 @@ TEST_CASE("extreme geometry: undercut, pointed tip, contact ratio below 1", "[ge
         for (const auto& s : w) warned = warned || s.find("nearly pointed") != std::string::npos;
         CHECK(warned);
     }
+    SECTION("a high contact ratio (>= 2) is labelled") {
+        PairInput p;
+        p.pinion = rack_gear(60, 0.0, 0.4);
+        p.gear = rack_gear(60, 0.0, 0.4);
+        p.pinion.pressure_angle_deg = p.gear.pressure_angle_deg = 12.0;
+        p.gear.name = "gear";
+        p.centre_distance_mm = 60.05;
+        p.torque_Nmm = 1000;
+        const PairGeometry g = make_pair_geometry(p, "t.toml");
+        REQUIRE(g.contact_ratio >= 2.0);
+        bool labelled = false;
+        for (const auto& w : g.warnings) labelled = labelled || w.find("high contact ratio") != std::string::npos;
+        CHECK(labelled);
+    }
     SECTION("a contact ratio below 1 is refused for analysis") {
         PairInput p;
         p.pinion = rack_gear(20, 0.0, -0.8);  // short teeth
