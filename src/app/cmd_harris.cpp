@@ -38,7 +38,7 @@ std::vector<io::HarrisDesign> designs_of(const HarrisOptions& o, const io::Case&
         std::string name = f;
         for (int n = 2; std::any_of(d.begin(), d.end(), [&](const auto& x) { return x.name == name; }); ++n)
             name = f + " (" + std::to_string(n) + ")";
-        d.push_back({name, f, io::load_relief_file(f, c.geometry), {}});
+        d.push_back({name, f, io::load_relief_file(f, c.geometry, o.config), {}});
     }
     return d;
 }
@@ -54,7 +54,7 @@ int run_harris(const HarrisOptions& o) {
         contact::torque_levels(T, o.from, o.to, o.steps, "gearopt harris", "--from", "--to", "--steps");
     std::vector<io::HarrisDesign> designs = designs_of(o, c);
     print_warnings(c.geometry);
-    io::OutputDir out = io::OutputDir::create(o.out, "harris");
+    io::OutputDir out = open_output(o.out, "harris");
 
     const contact::MeshModelBuild build = build_model("harris", c.geometry, settings);
     const contact::MeshModel& model = *build.model;
@@ -66,6 +66,7 @@ int run_harris(const HarrisOptions& o) {
     std::cout << io::harris_table(designs, T);
     nlohmann::json j = io::harris_json(designs, c.geometry, T);
     j["config"] = o.config;
+    j["warnings"] = c.geometry.warnings;
     j["positions"] = settings.contact.positions;
     j["timing"] = {{"compliance_s", build.compliance_seconds},
                    {"compliance_cached", build.compliance_cached},
@@ -98,7 +99,7 @@ Command register_harris(CLI::App& app) {
     sub->add_option("--to", o->to, "highest load as a fraction of the design torque (default 1.5)");
     sub->add_option("--steps", o->steps, "number of loads, both ends included (default 15)");
     sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");
-    sub->add_option("--out", o->out, "output folder (must be new or empty); default: a new folder under ./gearopt-out/");
+    add_out_option(sub, o->out);
     return {sub, [o] { return run_harris(*o); }};
 }
 

@@ -50,17 +50,18 @@ std::string sci(double v) {
 
 // Inertia against a steel ring of the gear's own size, bore to tip (docs/theory.md §14): a real gear
 // body has 0.3-1 of it; a millionth (or a billion times) is a unit slip, not a gear.
-void check_inertia(const GearGeometry& g, const GearInput& in, const std::string& at, std::vector<std::string>* w) {
+void check_inertia(const GearGeometry& g, const GearInput& in, double inertia_kgm2, const std::string& at,
+                   std::vector<std::string>* w) {
     constexpr double steel_kg_m3 = 7850.0;
     const double ro = g.ra * 1e-3, ri = g.r_inner * 1e-3, b = g.face_width * 1e-3;
     const double ring = steel_kg_m3 * kPi * b * (ro * ro * ro * ro - ri * ri * ri * ri) / 2.0;
-    const double ratio = in.inertia_kgm2 / ring;
+    const double ratio = inertia_kgm2 / ring;
     const std::string what = " (a steel ring of the gear's size, bore to tip, has " + sci(ring) + " kg m^2; check the unit kg m^2)";
     if (!(ratio >= 1e-6 && ratio <= 1e9))
-        throw input_error(at, "inertia_kgm2", in.inertia_kgm2,
+        throw input_error(at, "inertia_kgm2", inertia_kgm2,
                           "the rule: 1e-6 <= inertia / steel-ring inertia <= 1e9; it is " + sci(ratio) + what);
     if (ratio < 0.05 || ratio > 1e4)
-        warn(w, in.name + " inertia " + sci(in.inertia_kgm2) + " kg m^2 is " + sci(ratio) +
+        warn(w, in.name + " inertia " + sci(inertia_kgm2) + " kg m^2 is " + sci(ratio) +
                     " times that of a steel ring of its size (plausible: 0.05 to 1e4)" + what.substr(0, what.find(';')) + ")");
 }
 }  // namespace
@@ -260,7 +261,7 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     if (g.tip_thickness < 0.2 * g.m)
         warn(w, in.name + " tip is nearly pointed: tip thickness " + fmt(g.tip_thickness, 4) + " mm < 0.2 m = " +
                     fmt(0.2 * g.m, 4) + " mm");
-    if (in.inertia_kgm2 > 0) check_inertia(g, in, at, w);  // absent: computed from the blank later
+    if (in.inertia_kgm2) check_inertia(g, in, *in.inertia_kgm2, at, w);  // absent: computed from the blank later
     return g;
 }
 
@@ -402,10 +403,10 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
     return p;
 }
 
-double shift_from_thickness_mm(double s_mm, double m, double alpha) { return (s_mm - m * pi / 2.0) / (2.0 * std::tan(alpha)); }
+double shift_from_thickness_mm(double s_mm, double m, double alpha) { return (s_mm - m * kPi / 2.0) / (2.0 * std::tan(alpha)); }
 
 double shift_from_span_mm(double span_mm, int k, int z, double m, double alpha) {
-    return (span_mm - m * std::cos(alpha) * (pi * (k - 0.5) + z * involute_function(alpha))) / (2.0 * std::sin(alpha));
+    return (span_mm - m * std::cos(alpha) * (kPi * (k - 0.5) + z * involute_function(alpha))) / (2.0 * std::sin(alpha));
 }
 
 SectionProperties section_properties(const PairGeometry& pg, int gear_index) {
@@ -420,7 +421,7 @@ SectionProperties section_properties(const PairGeometry& pg, int gear_index) {
         j += t / 6.0 * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2 + x1 * x2 + y1 * y2);
     }
     const double ri = g.r_inner;
-    return {std::abs(a) * g.z - pi * ri * ri, std::abs(j) * g.z - 0.5 * pi * ri * ri * ri * ri};
+    return {std::abs(a) * g.z - kPi * ri * ri, std::abs(j) * g.z - 0.5 * kPi * ri * ri * ri * ri};
 }
 
 void require_analysable(const PairGeometry& g, const std::string& where) {

@@ -14,16 +14,10 @@
 #include <numbers>
 
 using namespace gearopt;
+using test::cheap_config;
 using Catch::Matchers::Contains;
 
 namespace {
-
-/// The paper pair with a coarse FE mesh (the compliance is cached in the build's test cache).
-std::string cheap_config(const test::TempDir& tmp, const std::string& extra = "") {
-    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
-    std::string text = test::read_file(test::source_path("configs/paper_case_a.toml"));
-    return tmp.write("case.toml", text + "\n[fem]\nrefinement = 0.5\n" + extra);
-}
 
 /// Linear tip relief of `mag_um` on both gears from the single/double-contact boundaries (D on the pinion,
 /// B on the gear).

@@ -11,13 +11,10 @@
 #include <filesystem>
 
 using namespace gearopt;
+using test::cheap_config;
 using Catch::Matchers::Contains;
 
 namespace {
-std::string cheap_config(const test::TempDir& tmp) {
-    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
-    return tmp.write("case.toml", test::read_file(test::source_path("configs/paper_case_a.toml")) + "\n[fem]\nrefinement = 0.5\n");
-}
 }  // namespace
 
 TEST_CASE("gearopt harris: one line per design against load, the unmodified first", "[app][cli]") {

@@ -19,15 +19,18 @@
 using namespace gearopt;
 
 namespace {
-/// configs/paper_case_a.toml with every length (keys ending in _mm) times `s` and the torque times s³.
+/// configs/paper_case_a.toml with every length (keys ending in _mm) times `s`, the torque times s³ and the
+/// rotary inertias times s⁵ (mass s³ times radius²), so the pair is the same gear pair at another size.
 std::string scaled_paper_config(double s) {
     std::istringstream in(test::read_file(test::source_path("configs/paper_case_a.toml")));
-    const std::regex length(R"(^(\w+_mm)\s*=\s*([0-9.eE+-]+)(.*)$)"), torque(R"(^torque_Nmm\s*=\s*([0-9.eE+-]+)(.*)$)");
+    const std::regex length(R"(^(\w+_mm)\s*=\s*([0-9.eE+-]+)(.*)$)"), torque(R"(^torque_Nmm\s*=\s*([0-9.eE+-]+)(.*)$)"),
+        inertia(R"(^inertia_kgm2\s*=\s*([0-9.eE+-]+)(.*)$)");
     std::ostringstream out;
     out.precision(17);
     std::smatch m;
     for (std::string line; std::getline(in, line);) {
         if (std::regex_match(line, m, torque)) out << "torque_Nmm = " << std::stod(m[1]) * s * s * s << "\n";
+        else if (std::regex_match(line, m, inertia)) out << "inertia_kgm2 = " << std::stod(m[1]) * s * s * s * s * s << "\n";
         else if (std::regex_match(line, m, length)) out << m[1] << " = " << std::stod(m[2]) * s << "\n";
         else out << line << "\n";
     }

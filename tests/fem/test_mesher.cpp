@@ -26,7 +26,7 @@ TEST_CASE("A Coons block of an annulus sector puts every node on the polar map",
     REQUIRE(mesh_quality(mesh).min_scaled_jacobian > 0.99);
 }
 
-TEST_CASE("The meshed annulus-sector area converges to the exact area at O(h^4)", "[fem][convergence]") {
+TEST_CASE("The meshed annulus-sector area converges to the exact area at fourth order in h", "[fem][convergence]") {
     // Q9 edges are parabolas through three points of each arc: the area error is O(h^4).
     const double r1 = 20.0, r2 = 50.0, a = 0.0, b = pi / 2;
     const double exact = 0.5 * (b - a) * (r2 * r2 - r1 * r1);

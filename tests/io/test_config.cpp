@@ -9,29 +9,12 @@
 #include <regex>
 
 using namespace gearopt;
+using test::edit;
+using test::load_error;
 using Catch::Matchers::Contains;
 
 namespace {
 std::string base_config() { return test::read_file(test::source_path("configs/paper_case_a.toml")); }
-
-/// Replaces the first line matching `pattern` (a regex) by `replacement`.
-std::string edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
-    return std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
-}
-
-std::string load_error(const std::string& text) {
-    test::TempDir tmp;
-    const std::string path = tmp.write("bad.toml", text);
-    try {
-        io::load_case(path);
-    } catch (const InputError& e) {
-        std::string msg = e.what();
-        REQUIRE_THAT(msg, Contains("bad.toml"));  // every message names the file
-        return msg;
-    }
-    FAIL("the bad config was accepted");
-    return "";
-}
 
 const char* kRelief = R"(
 [relief]
@@ -190,7 +173,9 @@ TEST_CASE("where the model leaves its validity the case loads with a warning (do
         CHECK(has_warning(c, "is near 1"));
     }
     SECTION("a face width below the module (plane strain)") {
-        CHECK(has_warning(load_text(edit(b, "face_width_mm = 20.0", "face_width_mm = 2.0")), "plane strain"));
+        const std::string narrow = edit(edit(b, "face_width_mm = 20.0", "face_width_mm = 2.0"), "face_width_mm = 20.0",
+                                        "face_width_mm = 2.0");  // both gears: unequal widths are refused
+        CHECK(has_warning(load_text(narrow), "plane strain"));
     }
     SECTION("an inertia out of proportion to the gear") {
         CHECK(has_warning(load_text(edit(b, "inertia_kgm2 = 0.0008076", "inertia_kgm2 = 0.00001")), "steel ring"));

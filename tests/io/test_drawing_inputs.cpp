@@ -13,33 +13,16 @@
 #include <regex>
 
 using namespace gearopt;
+using test::edit;
+using test::load_error;
 using Catch::Matchers::Contains;
 
 namespace {
 std::string base() { return test::read_file(test::source_path("configs/paper_case_a.toml")); }
 
-std::string edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
-    const std::string out = std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
-    REQUIRE(out != text);
-    return out;
-}
-
 io::Case load(const std::string& text) {
     test::TempDir tmp;
     return io::load_case(tmp.write("case.toml", text));
-}
-
-std::string load_error(const std::string& text) {
-    test::TempDir tmp;
-    try {
-        io::load_case(tmp.write("bad.toml", text));
-    } catch (const InputError& e) {
-        std::string msg = e.what();
-        REQUIRE_THAT(msg, Contains("bad.toml"));
-        return msg;
-    }
-    FAIL("the bad config was accepted");
-    return "";
 }
 
 bool warns_about(const io::Case& c, const std::string& what) {

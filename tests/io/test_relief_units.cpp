@@ -57,7 +57,7 @@ std::string relief_file(const ReliefDesign& d, const PairGeometry& g, const std:
 std::string relief_error(const std::string& text) {
     test::TempDir tmp;
     try {
-        io::load_relief_file(tmp.write("bad.toml", text), paper_case().geometry);
+        io::load_relief_file(tmp.write("bad.toml", text), paper_case().geometry, "case.toml");
     } catch (const InputError& e) {
         std::string msg = e.what();
         REQUIRE_THAT(msg, Contains("bad.toml"));
@@ -79,9 +79,9 @@ TEST_CASE("relief by length, by diameter and by roll angle: the same design and 
     const PairGeometry& g = c.geometry;
     const ReliefDesign d = sample_design(g);
     test::TempDir tmp;
-    const ReliefDesign by_roll = io::load_relief_file(tmp.write("roll.toml", relief_file(d, g, "roll")), g);
-    const ReliefDesign by_length = io::load_relief_file(tmp.write("length.toml", relief_file(d, g, "length")), g);
-    const ReliefDesign by_diameter = io::load_relief_file(tmp.write("diameter.toml", relief_file(d, g, "diameter")), g);
+    const ReliefDesign by_roll = io::load_relief_file(tmp.write("roll.toml", relief_file(d, g, "roll")), g, "case.toml");
+    const ReliefDesign by_length = io::load_relief_file(tmp.write("length.toml", relief_file(d, g, "length")), g, "case.toml");
+    const ReliefDesign by_diameter = io::load_relief_file(tmp.write("diameter.toml", relief_file(d, g, "diameter")), g, "case.toml");
     for (const ReliefDesign* x : {&by_roll, &by_length, &by_diameter}) {
         CHECK(std::abs(x->pinion.tip_start_roll - d.pinion.tip_start_roll) < 1e-13);
         CHECK(std::abs(x->pinion.root_start_roll - d.pinion.root_start_roll) < 1e-13);
@@ -121,7 +121,7 @@ TEST_CASE("every output that prints a relief echoes all three forms", "[io][reli
     CHECK_THAT(io::relief_units_table(d, g), Contains("L_Ca [mm]") && Contains("d_rs [mm]"));
     // A result.json (all three forms) reads back as the same design: the roll angle is the one read.
     test::TempDir tmp;
-    const ReliefDesign back = io::load_relief_file(tmp.write("result.json", nlohmann::json{{"relief", j}}.dump()), g);
+    const ReliefDesign back = io::load_relief_file(tmp.write("result.json", nlohmann::json{{"geometry", io::geometry_json(g)}, {"relief", j}}.dump()), g, "case.toml");
     CHECK(std::abs(back.gear.tip_start_roll - d.gear.tip_start_roll) < 1e-13);
 }
 

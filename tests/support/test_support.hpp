@@ -100,9 +100,12 @@ inline int run_gearopt_args(const std::vector<std::string>& args, std::string& o
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
 
+#include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <regex>
 
 namespace gearopt::test {
 
@@ -131,4 +134,34 @@ inline std::shared_ptr<const contact::MeshModel> model_of(const io::Case& c, dou
     return contact::build_mesh_model(c.geometry, s).model;
 }
 
+
+/// The paper pair with a coarse FE mesh (refinement 0.5), written into `tmp` with `extra` appended; the gearopt
+/// runs a test starts use the build's test cache.
+inline std::string cheap_config(const TempDir& tmp, const std::string& extra = "") {
+    setenv("GEAROPT_CACHE_DIR", test_cache_dir().c_str(), 1);
+    return tmp.write("case.toml", read_file(source_path("configs/paper_case_a.toml")) + "\n[fem]\nrefinement = 0.5\n" + extra);
+}
+
+/// `text` with the first match of the regex `pattern` replaced by `replacement`.
+inline std::string edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
+    return std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
+}
+
+/// The InputError message of loading `text` as the case file bad.toml; fails the test if it loads. Every
+/// message must name the file.
+inline std::string load_error(const std::string& text) {
+    TempDir tmp;
+    const std::string path = tmp.write("bad.toml", text);
+    try {
+        io::load_case(path);
+    } catch (const InputError& e) {
+        std::string msg = e.what();
+        REQUIRE_THAT(msg, Catch::Matchers::Contains("bad.toml"));
+        return msg;
+    }
+    FAIL("the bad config was accepted");
+    return "";
+}
+
 }  // namespace gearopt::test
+
