@@ -50,6 +50,19 @@ double pivot_ratio_of(const cholmod_factor& l) {
     return hi > 0.0 ? (lo / hi) * (lo / hi) : 0.0;
 }
 
+// METIS (5.1 as packaged) draws from the C library's rand(), re-seeded by srand at the start of each
+// call: process-wide state. Two orderings at once (the two gears of a pair are built in two threads),
+// or any other rand() call meanwhile, interleave their draws, and the order, so the fill and the
+// rounding of the factor, depend on timing: the compliance differed in its last bits after every
+// rebuild. Every METIS call holds this mutex, and nothing else in gearopt calls rand(), so the order
+// is a function of the matrix alone. Cost: the two gears' METIS calls run one after the other; on the
+// paper's pair (bench_evaluator section a, 2 cores) not measurable against the noise (2.57 s against
+// 2.63 s and 3.77 s against 3.79 s unlocked), where holding the whole analysis cost 0.3 s of 3.3 s.
+std::mutex& metis_mutex() {
+    static std::mutex m;
+    return m;
+}
+
 // Below this size CHOLMOD's own choice (AMD, maybe METIS) is quick and good enough.
 constexpr int kCompressedOrderingMinSize = 4000;
 
@@ -106,7 +119,10 @@ std::vector<int> compressed_nested_dissection(const cholmod_sparse& a, cholmod_c
     graph.sorted = 1;
     graph.packed = 1;
     std::vector<int> group_order(groups);
-    if (!cholmod_metis(&graph, nullptr, 0, 0, group_order.data(), &c)) return {};
+    {
+        const std::lock_guard<std::mutex> lock(metis_mutex());
+        if (!cholmod_metis(&graph, nullptr, 0, 0, group_order.data(), &c)) return {};
+    }
     std::vector<int> order;
     order.reserve(n);
     for (int g : group_order)
@@ -155,25 +171,15 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& a, double min_pi
     c.quick_return_if_not_posdef = 1;
     c.print = 0;  // failures are reported by exception, not on stdout
     c.final_ll = 1;  // simplicial LL' too: LDL' would accept negative pivots of an indefinite matrix
-    {
-        // METIS (5.1 as packaged) draws from the C library's rand(), re-seeded by srand at the start
-        // of each call: process-wide state. Two orderings at once (the two gears of a pair are built
-        // in two threads), or any other rand() call meanwhile, interleave their draws, and the order,
-        // so the fill and the rounding of the factor, depend on timing. One ordering at a time, and no
-        // rand() anywhere else in gearopt, make it a function of the matrix alone. cholmod_analyze
-        // may call METIS too, so the whole analysis is held. Cost: the orderings of the two gears
-        // run one after the other (a few % of a pair's build).
-        static std::mutex ordering_mutex;
-        const std::lock_guard<std::mutex> lock(ordering_mutex);
-        std::vector<int> order;
-        if (impl_->n >= kCompressedOrderingMinSize) order = compressed_nested_dissection(view, c);
-        if (!order.empty()) {
-            c.nmethods = 1;
-            c.method[0].ordering = CHOLMOD_GIVEN;
-            impl_->factor = cholmod_analyze_p(&view, order.data(), nullptr, 0, &c);
-        } else {
-            impl_->factor = cholmod_analyze(&view, &c);
-        }
+    std::vector<int> order;
+    if (impl_->n >= kCompressedOrderingMinSize) order = compressed_nested_dissection(view, c);
+    if (!order.empty()) {
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_GIVEN;
+        impl_->factor = cholmod_analyze_p(&view, order.data(), nullptr, 0, &c);
+    } else {
+        const std::lock_guard<std::mutex> lock(metis_mutex());  // CHOLMOD's own choice may call METIS
+        impl_->factor = cholmod_analyze(&view, &c);
     }
     if (impl_->factor == nullptr) {
         throw NumericalError("CholmodFactor: symbolic analysis failed (CHOLMOD status " + std::to_string(c.status) +
