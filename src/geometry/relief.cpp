@@ -22,8 +22,11 @@ ReliefDesign no_relief(const PairGeometry& g) {
 namespace {
 /// Relief lengths [rad of roll] at or below this are the zero-length limit.
 constexpr double kMinLength = 1e-12;
+/// A start this far beyond its end [rad of roll] is at the end (validate_relief accepts as much: a
+/// start converted from degrees or decoded from the GA's all-ones code may land an ulp beyond).
+constexpr double kAtEnd = 1e-9;
 
-/// C · u^p at u = distance / length from the start, for a relief of `length` ≥ 0 whose end is
+/// C · u^p at u = distance / length from the start, for a relief of `length` (≥ −kAtEnd) whose end is
 /// `beyond_end` past the point (≤ 0 before the end). Zero length is the limit of a start that
 /// approaches the end: nothing before the end, the full magnitude at it, and beyond it (below the
 /// start of active profile, where the law continues) a law of length kMinLength, as steep as the
@@ -39,10 +42,10 @@ double relief_um(const FlankRelief& f, ReliefShape shape, double xi, double root
     const double p = shape == ReliefShape::linear ? 1.0 : 2.0;
     // A start beyond its end (a perturbed design) leaves no relief: neither branch is entered.
     const double tip_len = tip_roll - f.tip_start_roll;
-    if (f.tip_mag_um != 0.0 && tip_len >= 0 && (xi > f.tip_start_roll || xi >= tip_roll - kMinLength))
+    if (f.tip_mag_um != 0.0 && tip_len >= -kAtEnd && (xi > f.tip_start_roll || xi >= tip_roll - kMinLength))
         return relief_law(f.tip_mag_um, p, xi - f.tip_start_roll, tip_len, xi - tip_roll);
     const double root_len = f.root_start_roll - root_end_roll;
-    if (f.root_mag_um != 0.0 && root_len >= 0 && (xi < f.root_start_roll || xi <= root_end_roll + kMinLength))
+    if (f.root_mag_um != 0.0 && root_len >= -kAtEnd && (xi < f.root_start_roll || xi <= root_end_roll + kMinLength))
         return relief_law(f.root_mag_um, p, f.root_start_roll - xi, root_len, root_end_roll - xi);
     return 0.0;
 }

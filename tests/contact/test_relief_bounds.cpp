@@ -51,6 +51,8 @@ TEST_CASE("relief at the bound: a start exactly at the flank end equals the limi
                 previous = gap;
             }
             CHECK(previous < 1e-6);  // [µm], at 1e-11 rad (6e-10 deg) from the end
+            // A start an ulp-sized step beyond the end (a start given in degrees, or decoded) is at the end.
+            CHECK(std::abs(pp(-1e-13) - at) < 1e-9);
         }
     }
 }
