@@ -80,7 +80,7 @@ GearBody build_gear_body(const GearGeometry& g, const GearMeshSettings& in) {
     const double psi_F = polar_angle(F);
     const double R_c = g.rf - 0.3 * g.m;
     if (R_c <= g.r_inner + 0.2 * g.m)
-        throw input_error("fem settings of the " + g.name, "inner_diameter_mm", 2 * g.r_inner,
+        throw input_error("FE mesh of the " + g.name, g.name + ".inner_diameter_mm", 2 * g.r_inner,
                           "the rule: the rim below the root is too thin to mesh (bore radius must stay below r_f − 0.5 m)");
     const Eigen::Vector2d G = polar(R_c, psi_F);
     const Eigen::Vector2d fillet_end = g.fillet_point(pi / 2);
@@ -159,7 +159,9 @@ GearBody build_gear_body(const GearGeometry& g, const GearMeshSettings& in) {
     const MeshQuality q = mesh_quality(body.mesh);
     if (q.min_scaled_jacobian <= 0.05)
         throw NumericalError("gear mesh of the " + g.name + ": element " + std::to_string(q.worst_element) +
-                             " is inverted or degenerate (scaled Jacobian " + std::to_string(q.min_scaled_jacobian) + ")");
+                             " is inverted or degenerate (scaled Jacobian " + std::to_string(q.min_scaled_jacobian) +
+                             "): the tooth outline of this geometry does not mesh with these [fem] settings (try other "
+                             "element counts or flank_grading)");
     return body;
 }
 

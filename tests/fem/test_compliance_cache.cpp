@@ -161,8 +161,9 @@ std::string coarse_paper_config(const test::TempDir& tmp) {
 }
 }  // namespace
 
-TEST_CASE("compliance cache through gearopt: two processes write one cache at once; a broken entry is "
-          "rebuilt with a warning; an unusable folder warns once", "[fem][cache][cli][slow]") {
+// Two processes write one cache at once; a broken entry is rebuilt with a warning; an unusable folder
+// warns once.
+TEST_CASE("compliance cache through gearopt: concurrent writers, broken entries, an unusable folder", "[fem][cache][cli][slow]") {
     const test::TempDir tmp;
     const std::string config = coarse_paper_config(tmp);
     const std::string cache = (tmp.path / "cache").string();
