@@ -32,6 +32,7 @@ namespace {
 struct BenchOptions {
     std::string config;
     std::optional<long long> seeds, budget;
+    long long first_seed = 1;
     std::optional<std::string> methods, out;
     bool quick = false;
     double extra_cost_ms = 0.0;
@@ -90,6 +91,8 @@ int run_bench(const BenchOptions& o) {
     const long long seeds = o.seeds.value_or(o.quick ? 3 : 15);
     const long long budget = o.budget.value_or(o.quick ? 1000 : 5000);
     require(seeds >= 1 && seeds <= 1000, "--seeds", "N", seeds, "the rule: 1 <= N <= 1000");
+    require(o.first_seed >= 0 && o.first_seed <= 1000000000, "--first-seed", "N", o.first_seed,
+            "the rule: 0 <= N <= 1e9");
     require(budget >= 100 && budget <= 1000000, "--budget", "N", budget, "the rule: 100 <= N <= 1000000");
     require(std::isfinite(o.extra_cost_ms) && o.extra_cost_ms >= 0.0 && o.extra_cost_ms <= 10000.0, "--extra-cost-ms",
             "X", o.extra_cost_ms, "the rule: 0 <= X <= 10000");
@@ -118,6 +121,7 @@ int run_bench(const BenchOptions& o) {
     bs.surrogate = s.surrogate;
     bs.surrogate.ga = s.ga;
     bs.polish = s.polish_options;
+    bs.pipeline = s.pipeline;
     bs.threads = static_cast<unsigned>(o.threads);
 
     const double eval_s = measure_eval_seconds(problem);
@@ -126,7 +130,7 @@ int run_bench(const BenchOptions& o) {
 
     std::map<std::string, std::vector<opt::BenchRun>> runs;
     for (const auto& m : methods) {
-        for (long long seed = 1; seed <= seeds; ++seed) {
+        for (long long seed = o.first_seed; seed < o.first_seed + seeds; ++seed) {
             opt::BenchRun r = opt::run_method(problem, m, static_cast<std::uint64_t>(seed), static_cast<std::size_t>(budget), bs);
             std::fprintf(stderr, "  %-20s seed %3lld: best %9.5f um  %5zu exact evals  %7.2f s\n", m.c_str(), seed,
                          r.best_value, r.trace.size(), r.trace.empty() ? 0.0 : r.trace.back().seconds);
@@ -171,6 +175,7 @@ int run_bench(const BenchOptions& o) {
     j["config"] = o.config;
     j["objective"] = opt::to_string(s.objective);
     j["seeds"] = seeds;
+    j["first_seed"] = o.first_seed;
     j["budget"] = budget;
     j["extra_cost_ms"] = o.extra_cost_ms;
     j["eval_ms"] = 1e3 * eval_s;
@@ -397,7 +402,9 @@ Command register_bench(CLI::App& app) {
     for (const auto& m : opt::benchmark_methods()) names += (names.empty() ? "" : ", ") + m;
     auto* sub = app.add_subcommand("bench", "Benchmark the optimizers: error against exact evaluations and wall time");
     sub->add_option("config", o->config, "case file (TOML); its [optimizer], [surrogate], [polish] settings are used")->required();
-    sub->add_option("--seeds", o->seeds, "seeds per method, 1..N (default 15; --quick: 3)");
+    sub->add_option("--seeds", o->seeds, "seeds per method (default 15; --quick: 3)");
+    sub->add_option("--first-seed", o->first_seed,
+                    "first seed: seeds N0 .. N0 + seeds - 1 (default 1; tune on 1-15, confirm on e.g. 101-115)");
     sub->add_option("--budget", o->budget, "exact evaluations per run (default 5000; --quick: 1000)");
     sub->add_option("--methods", o->methods, "comma-separated subset of: " + names + " (default: all)");
     sub->add_flag("--quick", o->quick, "CI-sized run: 3 seeds, budget 1000, all methods");

@@ -12,6 +12,7 @@
 #include <gearopt/io/report.hpp>
 #include <gearopt/optimize/binary_ga.hpp>
 #include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/optimize/pipeline.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
 #include <gearopt/reliability/robust.hpp>
@@ -54,20 +55,23 @@ int run_optimize(const OptimizeOptions& o) {
     const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
     io::OptimizeSettings s = io::read_optimize_settings(c.config);
     if (o.strategy) {
-        require(*o.strategy == "ga" || *o.strategy == "surrogate", "--strategy", "STRATEGY", *o.strategy,
-                "the rule: must be ga or surrogate");
-        s.strategy = *o.strategy == "ga" ? io::Strategy::ga : io::Strategy::surrogate;
+        require(*o.strategy == "ga" || *o.strategy == "surrogate" || *o.strategy == "pipeline", "--strategy", "STRATEGY",
+                *o.strategy, "the rule: must be ga, surrogate or pipeline");
+        s.strategy = *o.strategy == "ga" ? io::Strategy::ga : *o.strategy == "surrogate" ? io::Strategy::surrogate : io::Strategy::pipeline;
     }
     require(!(o.polish_on && o.polish_off), "--polish/--no-polish", "both", "given", "the rule: choose one");
     if (o.polish_on) s.polish = true;
-    if (o.polish_off) s.polish = false;
+    if (o.polish_off) s.polish = false, s.pipeline.polish = opt::PolishKind::none;
+    if (o.polish_on && s.pipeline.polish == opt::PolishKind::none) s.pipeline.polish = opt::PolishKind::automatic;
     if (o.seed) {
         require(*o.seed >= 0, "--seed", "N", *o.seed, "the rule: seed >= 0");
         s.ga.seed = static_cast<std::uint64_t>(*o.seed);
+        s.pipeline.seed = s.ga.seed;
     }
     if (o.threads) {
         require(*o.threads >= 0 && *o.threads <= 256, "--threads", "N", *o.threads, "the rule: 0 <= threads <= 256");
         s.ga.threads = static_cast<unsigned>(*o.threads);
+        s.pipeline.threads = s.ga.threads;
     }
     s.surrogate.ga = s.ga;
     print_warnings(c.geometry);
@@ -97,20 +101,41 @@ int run_optimize(const OptimizeOptions& o) {
         std::fprintf(stderr, "  %7.2f s\n", r.seconds);
     };
     s.surrogate.ga = s.ga;
-    std::cerr << "gearopt optimize: " << io::to_string(s.strategy) << " GA, objective " << objective_name
-              << ", baseline p-p " << base_sum.peak_to_peak_um << " um\n";
+    s.pipeline.surrogate.ga.on_generation = s.ga.on_generation;
+    const bool pipeline = s.strategy == io::Strategy::pipeline;
+    std::cerr << "gearopt optimize: " << (pipeline ? "pipeline (surrogate GA, CMA-ES, polish)" : io::to_string(s.strategy) + " GA")
+              << ", objective " << objective_name << ", baseline p-p " << base_sum.peak_to_peak_um << " um\n";
     opt::EvaluationRecorder recorder(target);
-    const opt::GaResult ga = s.strategy == io::Strategy::ga ? opt::run_ga(recorder, s.ga) : opt::run_surrogate_ga(recorder, s.surrogate);
-    if (ga.status != opt::RunStatus::completed || ga.best_x.empty())
-        throw NumericalError("the GA found no design whose evaluation succeeded (" + opt::to_string(ga.status) + ")");
-    std::vector<double> best_x = ga.best_x;
-    double best = ga.best_value;
+    opt::PipelineResult pr;
+    opt::GaResult ga;
+    std::vector<double> best_x;
+    double best = 0.0;
     opt::PolishResult pol;
-    if (s.polish) {
-        std::cerr << "gearopt optimize: NLopt " << opt::to_string(s.polish_options.algorithm) << " polish from the GA champion...\n";
-        pol = opt::polish(recorder, ga.best_x, s.polish_options);
-        if (pol.best_value < best) best = pol.best_value, best_x = pol.best_x;
+    std::string polish_name = s.polish ? opt::to_string(s.polish_options.algorithm) : "";
+    std::size_t polish_evaluations = 0;
+    if (pipeline) {
+        pr = opt::run_pipeline(recorder, s.pipeline);
+        if (pr.status != opt::RunStatus::completed)
+            throw NumericalError("the pipeline found no design whose evaluation succeeded (" + opt::to_string(pr.status) + ")");
+        ga = pr.ga;
+        best_x = pr.best_x, best = pr.best_value;
+        polish_name = pr.polish_used, polish_evaluations = pr.polish_evaluations, pol.stop_reason = pr.polish_stop_reason;
+        std::fprintf(stderr, "pipeline: surrogate GA %zu evals (best %.6f um), CMA-ES %zu runs (best %.6f um), %s polish %zu evals (%s)\n",
+                     pr.ga_evaluations, pr.ga_best, pr.cmaes_runs, pr.global_best, pr.polish_used.c_str(),
+                     pr.polish_evaluations, pr.polish_stop_reason.c_str());
+    } else {
+        ga = s.strategy == io::Strategy::ga ? opt::run_ga(recorder, s.ga) : opt::run_surrogate_ga(recorder, s.surrogate);
+        if (ga.status != opt::RunStatus::completed || ga.best_x.empty())
+            throw NumericalError("the GA found no design whose evaluation succeeded (" + opt::to_string(ga.status) + ")");
+        best_x = ga.best_x, best = ga.best_value;
+        if (s.polish) {
+            std::cerr << "gearopt optimize: NLopt " << polish_name << " polish from the GA champion...\n";
+            pol = opt::polish(recorder, ga.best_x, s.polish_options);
+            polish_evaluations = pol.evaluations;
+            if (pol.best_value < best) best = pol.best_value, best_x = pol.best_x;
+        }
     }
+    const bool polished = pipeline ? polish_name != "none" : s.polish;
     const ReliefDesign design = problem.design(best_x);
     validate_relief(design, c.geometry, "optimum");
     // Certification: the reported curve and values come from an exact evaluation of the reported design.
@@ -136,7 +161,8 @@ int run_optimize(const OptimizeOptions& o) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     const double reduction = 100.0 * (1.0 - fin.peak_to_peak_um / base_sum.peak_to_peak_um);
 
-    std::cout << "gearopt optimize: " << io::to_string(s.strategy) << " GA" << (s.polish ? " + polish" : "") << ", seed "
+    std::cout << "gearopt optimize: " << (pipeline ? "pipeline" : io::to_string(s.strategy) + " GA")
+              << (polished ? " + " + polish_name + " polish" : "") << ", seed "
               << s.ga.seed << "\n\n"
               << table5(design, c.geometry) << "\n";
     char b[300];
@@ -146,7 +172,7 @@ int run_optimize(const OptimizeOptions& o) {
                   base_sum.peak_to_peak_um, fin.peak_to_peak_um, reduction);
     std::cout << b;
     std::snprintf(b, sizeof b, "  objective %s = %.6f um; %zu exact evaluations (polish %zu), %zu surrogate predictions, %.1f s\n",
-                  objective_name.c_str(), objective_value, exact, pol.evaluations, predictions, wall);
+                  objective_name.c_str(), objective_value, exact, polish_evaluations, predictions, wall);
     std::cout << b;
 
     nlohmann::json j;
@@ -171,13 +197,22 @@ int run_optimize(const OptimizeOptions& o) {
     j["compliance_s"] = build.compliance_seconds;
     j["seed"] = static_cast<long long>(s.ga.seed);
     j["strategy"] = io::to_string(s.strategy);
-    j["polish"] = {{"used", s.polish},
-                   {"algorithm", s.polish ? opt::to_string(s.polish_options.algorithm) : ""},
-                   {"evaluations", static_cast<long long>(pol.evaluations)},
-                   {"improvement_um", s.polish ? std::max(0.0, ga.best_value - best) : 0.0},
-                   {"stop_reason", s.polish ? pol.stop_reason : "not used"}};
+    const double before_polish = pipeline ? pr.global_best : ga.best_value;
+    j["polish"] = {{"used", polished},
+                   {"algorithm", polished ? polish_name : ""},
+                   {"evaluations", static_cast<long long>(polish_evaluations)},
+                   {"improvement_um", polished ? std::max(0.0, before_polish - best) : 0.0},
+                   {"stop_reason", polished ? pol.stop_reason : "not used"}};
     j["ga"] = {{"best_um", ga.best_value}, {"evaluations", static_cast<long long>(ga.evaluations)},
                {"generations", static_cast<long long>(ga.history.size())}};
+    if (pipeline)
+        j["pipeline"] = {{"budget", static_cast<long long>(s.pipeline.budget)},
+                         {"ga_evaluations", static_cast<long long>(pr.ga_evaluations)},
+                         {"ga_best_um", pr.ga_best},
+                         {"cmaes_runs", static_cast<long long>(pr.cmaes_runs)},
+                         {"global_evaluations", static_cast<long long>(pr.global_evaluations)},
+                         {"global_best_um", pr.global_best},
+                         {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)}};
     j["parameters"] = nlohmann::json::object();
     for (size_t i = 0; i < best_x.size(); ++i) j["parameters"][opt::GearReliefProblem::parameter_names()[i]] = best_x[i];
     j["certified"] = true;

@@ -5,7 +5,9 @@
 
 namespace gearopt::io {
 
-std::string to_string(Strategy s) { return s == Strategy::ga ? "ga" : "surrogate"; }
+std::string to_string(Strategy s) {
+    return s == Strategy::ga ? "ga" : s == Strategy::surrogate ? "surrogate" : "pipeline";
+}
 
 namespace {
 auto probability = [](double v) { return v >= 0 && v <= 1; };
@@ -18,6 +20,45 @@ void backstop(const std::string& file, F&& validate) {
     } catch (const InputError& e) {
         throw InputError(file + ": " + e.what());
     }
+}
+}  // namespace
+
+namespace {
+// [pipeline]: budget, phase shares and the CMA-ES / minimax-polish settings (defaults: opt::PipelineOptions).
+void read_pipeline(const CaseConfig& config, OptimizeSettings& s) {
+    opt::PipelineOptions& p = s.pipeline;
+    if (!s.polish) p.polish = opt::PolishKind::none;
+    const toml::table* t = config.document["pipeline"].as_table();
+    if (!t) return;
+    TableReader r(config.path, *t, "pipeline");
+    p.budget = static_cast<std::size_t>(r.integer_or("budget", static_cast<long long>(p.budget),
+                                                     [](long long v) { return v >= 10 && v <= 10000000; }, "10 <= budget <= 1e7"));
+    p.ga_fraction = r.number_or("ga_fraction", p.ga_fraction, [](double v) { return v >= 0 && v <= 0.9; }, "0 <= ga_fraction <= 0.9");
+    p.starts = static_cast<std::size_t>(r.integer_or("starts", static_cast<long long>(p.starts),
+                                                     [](long long v) { return v >= 0 && v <= 1000; }, "0 <= starts <= 1000"));
+    p.start_separation = r.number_or("start_separation", p.start_separation, [](double v) { return v >= 0 && v <= 3; },
+                                     "0 <= start_separation <= 3 (scaled units)");
+    p.polish_fraction = r.number_or("polish_fraction", p.polish_fraction, [](double v) { return v >= 0 && v <= 0.9; },
+                                    "0 <= polish_fraction <= 0.9");
+    const std::string k = r.string_or("polish", s.polish ? "automatic" : "none", {"automatic", "minimax", "bobyqa", "none"});
+    p.polish = k == "automatic" ? opt::PolishKind::automatic
+               : k == "minimax" ? opt::PolishKind::minimax
+               : k == "bobyqa"  ? opt::PolishKind::bobyqa
+                                : opt::PolishKind::none;
+    if (p.polish == opt::PolishKind::minimax && s.objective != opt::GearObjective::peak_to_peak)
+        throw input_error(config.path, "pipeline.polish", "\"minimax\"", "the rule: the minimax polish needs objective = \"peak_to_peak\"");
+    p.cmaes.sigma0 = r.number_or("sigma0", p.cmaes.sigma0, [](double v) { return v > 0 && v <= 1; }, "0 < sigma0 <= 1 (scaled units)");
+    p.cmaes.sigma_start = r.number_or("sigma_start", p.cmaes.sigma_start, [](double v) { return v > 0 && v <= 1; },
+                                      "0 < sigma_start <= 1 (scaled units)");
+    p.cmaes.lambda = static_cast<std::size_t>(r.integer_or("lambda", 0, [](long long v) { return v == 0 || (v >= 4 && v <= 10000); },
+                                                           "lambda = 0 (4 + 3 ln d) or 4 <= lambda <= 10000"));
+    p.cmaes.ipop_factor = r.number_or("ipop_factor", p.cmaes.ipop_factor, [](double v) { return v >= 1 && v <= 10; },
+                                      "1 <= ipop_factor <= 10");
+    p.minimax.initial_radius = r.number_or("trust_radius", p.minimax.initial_radius, [](double v) { return v > 1e-6 && v <= 0.5; },
+                                           "1e-6 < trust_radius <= 0.5 (scaled units)");
+    p.minimax.fd_step = r.number_or("fd_step", p.minimax.fd_step, [](double v) { return v > 0 && v <= 0.01; },
+                                    "0 < fd_step <= 0.01 (scaled units)");
+    r.finish();
 }
 }  // namespace
 
@@ -36,7 +77,8 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
 
     if (const toml::table* t = config.document["optimizer"].as_table()) {
         TableReader r(f, *t, "optimizer");
-        s.strategy = r.string_or("strategy", "surrogate", {"ga", "surrogate"}) == "ga" ? Strategy::ga : Strategy::surrogate;
+        const std::string st = r.string_or("strategy", "pipeline", {"ga", "surrogate", "pipeline"});
+        s.strategy = st == "ga" ? Strategy::ga : st == "surrogate" ? Strategy::surrogate : Strategy::pipeline;
         s.polish = r.boolean_or("polish", true);
         s.objective = r.string_or("objective", "peak_to_peak", {"peak_to_peak", "harmonics"}) == "peak_to_peak"
                           ? opt::GearObjective::peak_to_peak
@@ -91,6 +133,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                                                     "0 < initial_step <= 0.5 (scaled units)");
         r.finish();
     }
+    read_pipeline(config, s);
     if (const toml::table* t = config.document["robust"].as_table()) {
         TableReader r(f, *t, "robust");
         reliability::RobustSettings rs;
@@ -107,6 +150,10 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         s.robust = rs;
     }
     s.surrogate.ga = s.ga;
+    s.pipeline.surrogate = s.surrogate;
+    s.pipeline.bobyqa = s.polish_options;
+    s.pipeline.seed = s.ga.seed;
+    s.pipeline.threads = s.ga.threads;
     require(s.surrogate.exact_per_generation <= s.ga.n_pop - 1, f, "surrogate.exact_per_generation",
             s.surrogate.exact_per_generation, "the rule: at most population − 1 = " + std::to_string(s.ga.n_pop - 1));
     require(s.surrogate.pool_size >= s.surrogate.exact_per_generation, f, "surrogate.pool_size", s.surrogate.pool_size,
@@ -116,6 +163,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
     backstop(f, [&] { s.ga.validate(8); });
     backstop(f, [&] { s.surrogate.validate(8); });
     backstop(f, [&] { s.polish_options.validate(); });
+    backstop(f, [&] { s.pipeline.validate(8); });
     return s;
 }
 

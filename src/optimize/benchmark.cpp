@@ -190,13 +190,18 @@ BreakEven break_even(std::span<const BenchRun> surrogate, std::span<const BenchR
 
 namespace {
 const std::vector<std::string> kPagmoMethods = {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso"};
+// The default pipeline and its variants (pipeline.hpp); each differs from "pipeline" in one setting.
+const std::vector<std::string> kPipelineMethods = {"pipeline", "pipeline-bobyqa", "pipeline-nopolish", "pipeline-noga",
+                                                   "cmaes-ipop"};
 }
 
 std::vector<std::string> benchmark_methods() {
-    std::vector<std::string> m{"paper-ga",    "paper-ga+polish", "surrogate-ga", "surrogate-ga+polish", "nlopt-crs2",
-                               "nlopt-isres", "nlopt-direct-l",  "nlopt-esch",   "nlopt-mlsl-bobyqa"};
+    std::vector<std::string> m = kPipelineMethods;
+    m.insert(m.end(), {"paper-ga", "paper-ga+polish", "surrogate-ga", "surrogate-ga+polish", "nlopt-crs2", "nlopt-isres",
+                       "nlopt-direct-l", "nlopt-esch", "nlopt-mlsl-bobyqa"});
 #ifdef GEAROPT_HAVE_PAGMO
     m.insert(m.end(), kPagmoMethods.begin(), kPagmoMethods.end());
+    m.push_back("pagmo-cmaes+polish");
 #endif
     m.push_back("random-search");
     return m;
@@ -265,7 +270,7 @@ void run_nlopt(EvaluationRecorder& recorder, nlopt::algorithm algorithm, std::ui
         local.set_maxeval(static_cast<int>(std::max<std::size_t>(50, budget / 10)));
         opt.set_local_optimizer(local);
     }
-    nlopt::srand(seed);  // CRS2, ISRES, ESCH and MLSL draw from NLopt's global generator
+    seed_nlopt_generator(seed);  // CRS2, ISRES, ESCH and MLSL draw from NLopt's global generator
     std::vector<double> u(d, 0.5);
     if (algorithm != nlopt::GN_DIRECT_L) {  // a seeded random start (DIRECT ignores the start)
         Rng rng(seed);
@@ -346,6 +351,19 @@ std::size_t surrogate_iterations(std::size_t budget, const SurrogateGaOptions& s
     return (budget - s.initial_design_size) / s.exact_per_generation;
 }
 
+PipelineOptions pipeline_variant(const std::string& method, const BenchSettings& settings, std::uint64_t seed,
+                                 std::size_t budget) {
+    PipelineOptions p = settings.pipeline;
+    p.budget = budget;
+    p.seed = seed;
+    p.threads = settings.threads;
+    if (method == "pipeline-bobyqa") p.polish = PolishKind::bobyqa;
+    if (method == "pipeline-nopolish") p.polish = PolishKind::none, p.polish_fraction = 0.0;
+    if (method == "pipeline-noga") p.ga_fraction = 0.0;
+    if (method == "cmaes-ipop") p.ga_fraction = 0.0, p.polish = PolishKind::none, p.polish_fraction = 0.0;
+    return p;
+}
+
 void finish(BenchRun& run, const EvaluationRecorder& recorder) {
     run.trace = recorder.trace();
     run.best_x = recorder.best_x();
@@ -391,9 +409,17 @@ BenchRun run_method(const Problem& problem, const std::string& method, std::uint
             p.max_evaluations = budget - recorder.evaluations();
             (void)polish(recorder, r.best_x, p);
         }
+    } else if (std::find(kPipelineMethods.begin(), kPipelineMethods.end(), method) != kPipelineMethods.end()) {
+        (void)run_pipeline(recorder, pipeline_variant(method, settings, seed, budget));
 #ifdef GEAROPT_HAVE_PAGMO
     } else if (std::find(kPagmoMethods.begin(), kPagmoMethods.end(), method) != kPagmoMethods.end()) {
         run_pagmo(recorder, method, seed, budget);
+    } else if (method == "pagmo-cmaes+polish") {
+        // The peer with the pipeline's polish (same kind, same share of the budget as the pipeline's).
+        const PipelineOptions p = pipeline_variant("pipeline", settings, seed, budget);
+        const std::size_t reserve = static_cast<std::size_t>(std::round(p.polish_fraction * double(budget)));
+        run_pagmo(recorder, "pagmo-cmaes", seed, budget - reserve);
+        if (recorder.evaluations() < budget) (void)polish_best(recorder, p, budget - recorder.evaluations());
 #endif
     } else if (method == "random-search") {
         Rng rng(seed);

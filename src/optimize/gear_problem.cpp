@@ -89,4 +89,20 @@ std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) con
     return v;
 }
 
+std::optional<CurveEvaluation> GearReliefProblem::evaluate_curve(std::span<const double> x) const {
+    if (!has_curve()) return Problem::evaluate_curve(x);
+    const contact::SteEvaluation e = model_->evaluate(design(x), torque_);
+    if (!e.ok() || !e.extrema_located) return std::nullopt;
+    CurveEvaluation c;
+    c.value = e.peak_to_peak_um();
+    if (!std::isfinite(c.value)) return std::nullopt;
+    // The located extremes are entries of their own: they move between the samples as x changes, but
+    // "the curve's maximum" is one function of x (differentiable where the argmax does not switch).
+    c.curve.reserve(static_cast<std::size_t>(e.ste_mm.size()) + 2);
+    for (Eigen::Index i = 0; i < e.ste_mm.size(); ++i) c.curve.push_back(1e3 * e.ste_mm[i]);
+    c.curve.push_back(1e3 * e.ste_max_mm);
+    c.curve.push_back(1e3 * e.ste_min_mm);
+    return c;
+}
+
 }  // namespace gearopt::opt

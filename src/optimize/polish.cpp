@@ -84,6 +84,8 @@ double callback(unsigned d, const double* u, double* /*grad: derivative-free*/, 
 }
 }  // namespace
 
+void seed_nlopt_generator(std::uint64_t seed) { nlopt::srand(static_cast<unsigned long>(seed)); }
+
 std::string to_string(LocalAlgorithm a) {
     switch (a) {
         case LocalAlgorithm::sbplx: return "sbplx";

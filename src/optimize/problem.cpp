@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include "gearopt/common/error.hpp"
@@ -79,6 +80,31 @@ void EvaluationRecorder::record(const std::vector<double>& x, const Evaluation& 
         best_x_ = x;
     }
     trace_.push_back(TraceEntry{trace_.size() + 1, e.value, e.ok, best_value_, last_seconds_});
+    if (keep_points_) {
+        points_.push_back(x);
+        point_values_.push_back(e.value);
+    }
+}
+
+std::optional<CurveEvaluation> Problem::evaluate_curve(std::span<const double> /*x*/) const {
+    throw std::logic_error("Problem '" + name() + "' has no curve (has_curve() is false)");
+}
+
+Evaluation EvaluationRecorder::evaluate_curve(std::span<const double> x, std::vector<double>& curve) {
+    Evaluation e = Evaluation::failure();
+    curve.clear();
+    try {
+        if (std::optional<CurveEvaluation> c = problem_.evaluate_curve(x);
+            c && std::isfinite(c->value) && !c->curve.empty() &&
+            std::all_of(c->curve.begin(), c->curve.end(), [](double v) { return std::isfinite(v); })) {
+            e = Evaluation{c->value, true};
+            curve = std::move(c->curve);
+        }
+    } catch (const NumericalError&) {
+        e = Evaluation::failure();
+    }
+    record(std::vector<double>(x.begin(), x.end()), e, seconds());
+    return e;
 }
 
 Evaluation EvaluationRecorder::evaluate(std::span<const double> x) {

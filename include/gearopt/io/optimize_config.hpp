@@ -5,6 +5,7 @@
 #include <gearopt/io/config.hpp>
 #include <gearopt/optimize/binary_ga.hpp>
 #include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/optimize/pipeline.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
 #include <gearopt/reliability/robust.hpp>
@@ -15,11 +16,13 @@
 
 namespace gearopt::io {
 
-enum class Strategy { ga, surrogate };
+/// ga: the paper's GA; surrogate: the Kriging-prescreened GA; pipeline: surrogate GA screening, CMA-ES
+/// multi-start and the structure-aware polish (opt::run_pipeline), the default.
+enum class Strategy { ga, surrogate, pipeline };
 std::string to_string(Strategy s);
 
 struct OptimizeSettings {
-    Strategy strategy = Strategy::surrogate;   ///< default for a config without [optimizer]
+    Strategy strategy = Strategy::pipeline;    ///< default for a config without [optimizer]
     bool polish = true;
     opt::GearObjective objective = opt::GearObjective::peak_to_peak;
     ReliefShape shape = ReliefShape::linear;
@@ -27,6 +30,9 @@ struct OptimizeSettings {
     opt::GaOptions ga;                          ///< the paper's GA (also the surrogate GA's operators)
     opt::SurrogateGaOptions surrogate;          ///< its .ga is copied from `ga` when read
     opt::PolishOptions polish_options;
+    /// [pipeline]; its surrogate GA is `surrogate`, its BOBYQA polish `polish_options` (copied when read);
+    /// [optimizer] polish = false sets its polish to none.
+    opt::PipelineOptions pipeline;
     /// [robust]: optimise mean + k·std of the peak-to-peak under the tolerance model (common random
     /// numbers, M samples per design) instead of the nominal objective.
     std::optional<reliability::RobustSettings> robust;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "gearopt/optimize/binary_ga.hpp"
+#include "gearopt/optimize/pipeline.hpp"
 #include "gearopt/optimize/polish.hpp"
 #include "gearopt/optimize/problem.hpp"
 #include "gearopt/optimize/surrogate_ga.hpp"
@@ -131,6 +132,8 @@ struct BenchSettings {
     SurrogateGaOptions surrogate;  ///< n_iter and seed set per run
     PolishOptions polish;          ///< +polish variants; max_evaluations set per run
     double polish_fraction = 0.2;  ///< share of the budget given to the polish in "+polish" methods
+    PipelineOptions pipeline;      ///< "pipeline*" methods (budget, seed, threads set per run); its polish
+                                   ///< kind and options are also the polish of "pagmo-cmaes+polish"
     unsigned threads = 1;          ///< evaluation threads of the GA populations
 };
 

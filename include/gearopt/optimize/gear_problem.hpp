@@ -30,6 +30,10 @@ public:
     Bounds bounds() const override { return bounds_; }
     std::optional<double> evaluate(std::span<const double> x) const override;
     std::string name() const override { return "gear relief (" + to_string(objective_) + ")"; }
+    /// The peak-to-peak objective is a minimax one: its curve is the N STE samples then the located
+    /// maximum and minimum of the continuous curve [µm] (N + 2 entries of fixed meaning).
+    bool has_curve() const override { return objective_ == GearObjective::peak_to_peak; }
+    std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
 
     /// The relief design of parameter vector `x` (8 values, problem units).
     ReliefDesign design(std::span<const double> x) const;

@@ -10,6 +10,7 @@
 //     far + max(1, |worst - best|)), never as NaN or inf, which would corrupt the quadratic model.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -48,5 +49,10 @@ struct PolishResult {
 /// Same, recording into an existing recorder (e.g. after run_ga on the same recorder).
 [[nodiscard]] PolishResult polish(EvaluationRecorder& recorder, std::span<const double> start,
                                   const PolishOptions& options);
+
+/// Seeds NLopt's process-global random generator (used by its stochastic algorithms: CRS2, ISRES, ESCH,
+/// MLSL, and by nothing in the default pipeline). The only place in gearopt that calls nlopt::srand:
+/// a run that needs it calls this first, and such runs must not overlap in time (the state is global).
+void seed_nlopt_generator(std::uint64_t seed);
 
 }  // namespace gearopt::opt

@@ -27,6 +27,12 @@ struct Bounds {
     std::vector<double> upper;
 };
 
+/// One exact evaluation with its curve (see Problem::evaluate_curve).
+struct CurveEvaluation {
+    double value = 0.0;          ///< exactly what Problem::evaluate returns at the same x
+    std::vector<double> curve;   ///< r(x): max - min equals value up to rounding
+};
+
 class Problem {
 public:
     virtual ~Problem() = default;
@@ -36,6 +42,15 @@ public:
     /// std::nullopt (or a non-finite value, or a NumericalError) = the evaluation failed.
     [[nodiscard]] virtual std::optional<double> evaluate(std::span<const double> x) const = 0;
     [[nodiscard]] virtual std::string name() const { return "problem"; }
+
+    /// Minimax structure (docs/theory.md, minimax optimization): true if the objective is the
+    /// peak-to-peak of a curve, F(x) = max_k r_k(x) - min_k r_k(x), and evaluate_curve() returns it.
+    [[nodiscard]] virtual bool has_curve() const { return false; }
+    /// The objective and the curve values r(x) (same units as the objective) of one exact evaluation,
+    /// max - min of the curve = the value up to rounding; nullopt (or a NumericalError) = the evaluation
+    /// failed. Entry k must be the same function of x for every x (fixed length), since a minimax
+    /// polish differentiates the entries one by one. Default: not available (throws std::logic_error).
+    [[nodiscard]] virtual std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const;
 };
 
 /// Throws InputError unless the bounds are finite, ordered and of size dimension() >= 1.
@@ -72,6 +87,9 @@ public:
 
     /// One exact evaluation (calling thread), recorded.
     Evaluation evaluate(std::span<const double> x);
+    /// One exact evaluation of the curve (Problem::evaluate_curve), recorded as one evaluation whose
+    /// value is the problem's objective. `curve` is cleared on failure.
+    Evaluation evaluate_curve(std::span<const double> x, std::vector<double>& curve);
 
     /// Exact evaluation of a batch (#points x dimension) on `threads` worker threads (0 = hardware).
     /// Results by index; recorded in index order. Each entry's time is its completion time, made
@@ -80,6 +98,11 @@ public:
     std::vector<Evaluation> evaluate_batch(const std::vector<std::vector<double>>& points, unsigned threads);
 
     [[nodiscard]] const std::vector<TraceEntry>& trace() const { return trace_; }
+    /// Keep the point of every later exact evaluation (off by default: memory); points()[i] belongs
+    /// to the i-th evaluation since the call (a multi-start picks distinct designs from them).
+    void keep_points() { keep_points_ = true; }
+    [[nodiscard]] const std::vector<std::vector<double>>& points() const { return points_; }
+    [[nodiscard]] const std::vector<double>& point_values() const { return point_values_; }
     [[nodiscard]] std::size_t evaluations() const { return trace_.size(); }
     [[nodiscard]] std::size_t failures() const { return failures_; }
     [[nodiscard]] bool has_best() const { return !best_x_.empty(); }
@@ -97,6 +120,9 @@ private:
     double best_value_;
     std::vector<double> best_x_;
     double last_seconds_ = 0.0;
+    bool keep_points_ = false;
+    std::vector<std::vector<double>> points_;
+    std::vector<double> point_values_;
 };
 
 /// Why a run stopped. Every result starts as not_run.

@@ -1,0 +1,72 @@
+// gearopt's default optimizer (docs/theory.md, continuous global phase and minimax polish): three phases
+// on one exact-evaluation budget and one recorder (every exact evaluation counts, probes included):
+//   1. global screening: the surrogate GA (Kriging-prescreened GA operators) for ga_fraction of the
+//      budget; its best distinct designs (mutual scaled distance >= start_separation) become starts;
+//      ga_fraction = 0 skips it (CMA-ES then starts from random means);
+//   2. continuous global phase: CMA-ES with multi-start from those designs, then IPOP restarts from
+//      random means (cmaes.hpp), up to (1 - polish_fraction) of the budget;
+//   3. polish of the best design: the minimax trust-region polish (minimax.hpp) if the problem exposes
+//      its curve (a peak-to-peak), else NLopt BOBYQA (a smooth objective such as the harmonics average,
+//      or a robust statistic); or none. Budget the polish leaves unused goes back to CMA-ES restarts
+//      (the global phase is continued), and the polish runs again on the new best if it moved.
+// Every value is exact; the result is the best exactly evaluated point.
+#pragma once
+
+#include <string>
+
+#include "gearopt/optimize/cmaes.hpp"
+#include "gearopt/optimize/minimax.hpp"
+#include "gearopt/optimize/polish.hpp"
+#include "gearopt/optimize/surrogate_ga.hpp"
+
+namespace gearopt::opt {
+
+enum class PolishKind { automatic, minimax, bobyqa, none };  ///< automatic: minimax if has_curve(), else bobyqa
+[[nodiscard]] std::string to_string(PolishKind kind);
+
+struct PipelineOptions {
+    std::size_t budget = 1000;         ///< exact evaluations in all
+    double ga_fraction = 0.25;         ///< share of the surrogate GA (0 = no GA phase), [0, 0.9]
+    std::size_t starts = 3;            ///< GA designs used as CMA-ES starts (0 = random starts only)
+    double start_separation = 0.1;     ///< minimum scaled Euclidean distance between two starts
+    double polish_fraction = 0.15;     ///< share reserved for the polish, [0, 0.9]
+    PolishKind polish = PolishKind::automatic;
+    SurrogateGaOptions surrogate;      ///< n_iter set from the budget; seed and threads from here
+    CmaesOptions cmaes;                ///< max_evaluations, starts, seed and threads set here
+    MinimaxPolishOptions minimax;      ///< max_evaluations set from the budget
+    PolishOptions bobyqa;              ///< max_evaluations set from the budget
+    std::uint64_t seed = 1;
+    unsigned threads = 1;
+
+    void validate(std::size_t dimension) const;  ///< InputError "PipelineOptions: KEY = VALUE violates RULE"
+};
+
+struct PipelineResult {
+    RunStatus status = RunStatus::not_run;
+    std::vector<double> best_x;
+    double best_value = 0.0;
+    std::size_t evaluations = 0, failures = 0;
+    std::size_t ga_evaluations = 0, global_evaluations = 0, polish_evaluations = 0;
+    double ga_best = 0.0, global_best = 0.0;  ///< best after the GA / the CMA-ES phase
+    std::size_t cmaes_runs = 0;
+    std::string polish_used;                  ///< "minimax", "bobyqa" or "none"
+    std::string polish_stop_reason;
+    GaResult ga;                              ///< the surrogate GA's run (empty history if skipped)
+};
+
+[[nodiscard]] PipelineResult run_pipeline(EvaluationRecorder& recorder, const PipelineOptions& options);
+[[nodiscard]] PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options);
+
+/// Phase 3 alone: polishes the recorder's best point with options.polish (automatic: minimax if the
+/// problem has a curve, else BOBYQA), at most `budget` exact evaluations; returns the polish's evaluations
+/// (0 if nothing was polished). `result` (optional) receives the polish used and its stop reason.
+std::size_t polish_best(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
+                        PipelineResult* result = nullptr);
+
+/// The best designs of `values`/`points` (problem units), best first, each at scaled Euclidean
+/// distance >= separation from those already chosen; at most `count`.
+[[nodiscard]] std::vector<std::vector<double>> distinct_best(const std::vector<std::vector<double>>& points,
+                                                             const std::vector<double>& values, const Bounds& bounds,
+                                                             std::size_t count, double separation);
+
+}  // namespace gearopt::opt

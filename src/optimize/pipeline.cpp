@@ -1,0 +1,175 @@
+// The default optimizer: surrogate GA screening, CMA-ES multi-start, structure-aware polish (see pipeline.hpp).
+#include "gearopt/optimize/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "gearopt/common/error.hpp"
+
+namespace gearopt::opt {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMinRestartBudget = 50;  // below this, leftover budget is not worth a CMA-ES run
+
+// The GA phase fits the budget only if it can evaluate an initial population and one generation.
+bool ga_phase(const PipelineOptions& o, std::size_t ga_budget, SurrogateGaOptions& s) {
+    s = o.surrogate;
+    const std::size_t k = s.exact_per_generation;
+    if (ga_budget < s.ga.n_pop + k) return false;
+    s.initial_design_size = std::max(s.ga.n_pop, std::min(s.initial_design_size, ga_budget - k));
+    s.ga.n_iter = (ga_budget - s.initial_design_size) / k;
+    s.ga.seed = o.seed;
+    s.ga.threads = o.threads;
+    return s.ga.n_iter >= 1;
+}
+
+}  // namespace
+
+std::size_t polish_best(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, PipelineResult* res) {
+    if (budget < 2 || !rec.has_best()) return 0;
+    const std::vector<double> start = rec.best_x();
+    PolishKind kind = o.polish;
+    if (kind == PolishKind::automatic) kind = rec.problem().has_curve() ? PolishKind::minimax : PolishKind::bobyqa;
+    if (kind == PolishKind::minimax && !rec.problem().has_curve())
+        throw input_error("pipeline", "polish", "minimax", "the rule: the minimax polish needs a peak-to-peak objective (a curve)");
+    PolishResult p;
+    if (kind == PolishKind::minimax) {
+        MinimaxPolishOptions m = o.minimax;
+        m.max_evaluations = budget;
+        p = minimax_polish(rec, start, m);
+    } else if (kind == PolishKind::bobyqa) {
+        PolishOptions b = o.bobyqa;
+        b.max_evaluations = budget;
+        p = polish(rec, start, b);
+    } else {
+        return 0;
+    }
+    if (res) {
+        res->polish_used = to_string(kind);
+        res->polish_stop_reason = p.stop_reason;
+    }
+    return p.evaluations;
+}
+
+std::string to_string(PolishKind k) {
+    switch (k) {
+        case PolishKind::minimax: return "minimax";
+        case PolishKind::bobyqa: return "bobyqa";
+        case PolishKind::none: return "none";
+        case PolishKind::automatic: break;
+    }
+    return "automatic";
+}
+
+void PipelineOptions::validate(std::size_t dimension) const {
+    const std::string w = "PipelineOptions";
+    require(budget >= 10, w, "budget", budget, "budget >= 10");
+    require(ga_fraction >= 0.0 && ga_fraction <= 0.9, w, "ga_fraction", ga_fraction, "0 <= ga_fraction <= 0.9");
+    require(polish_fraction >= 0.0 && polish_fraction <= 0.9, w, "polish_fraction", polish_fraction, "0 <= polish_fraction <= 0.9");
+    require(ga_fraction + polish_fraction < 1.0, w, "ga_fraction + polish_fraction", ga_fraction + polish_fraction, "< 1");
+    require(start_separation >= 0.0, w, "start_separation", start_separation, "start_separation >= 0");
+    cmaes.validate(dimension);
+    minimax.validate();
+    bobyqa.validate();
+}
+
+std::vector<std::vector<double>> distinct_best(const std::vector<std::vector<double>>& points, const std::vector<double>& values,
+                                               const Bounds& b, std::size_t count, double separation) {
+    std::vector<std::size_t> idx(points.size());
+    std::iota(idx.begin(), idx.end(), std::size_t{0});
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t c) { return values[a] < values[c]; });
+    std::vector<std::vector<double>> chosen;
+    for (std::size_t i : idx) {
+        if (chosen.size() == count || !std::isfinite(values[i])) break;
+        bool far = true;
+        for (const auto& c : chosen) {
+            double s2 = 0.0;
+            for (std::size_t k = 0; k < c.size(); ++k) {
+                const double t = (points[i][k] - c[k]) / (b.upper[k] - b.lower[k]);
+                s2 += t * t;
+            }
+            far = far && std::sqrt(s2) >= separation;
+        }
+        if (far) chosen.push_back(points[i]);
+    }
+    return chosen;
+}
+
+PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options) {
+    EvaluationRecorder recorder(problem);
+    return run_pipeline(recorder, options);
+}
+
+PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
+    const Problem& problem = rec.problem();
+    validate_problem(problem);
+    o.validate(problem.dimension());
+    const std::size_t eval0 = rec.evaluations(), fail0 = rec.failures(), end = eval0 + o.budget;
+    auto used = [&] { return rec.evaluations() - eval0; };
+    PipelineResult res;
+    res.polish_used = "none";
+    rec.keep_points();
+    const std::size_t first_point = rec.points().size();
+
+    // 1. Surrogate GA screening.
+    SurrogateGaOptions s;
+    if (o.ga_fraction > 0.0 && ga_phase(o, static_cast<std::size_t>(std::round(o.ga_fraction * double(o.budget))), s))
+        res.ga = run_surrogate_ga(rec, s);
+    res.ga_evaluations = used();
+    res.ga_best = rec.best_value();
+
+    // 2. CMA-ES from the GA's best distinct designs, then IPOP restarts.
+    const std::vector<std::vector<double>> pts(rec.points().begin() + static_cast<std::ptrdiff_t>(first_point), rec.points().end());
+    const std::vector<double> vals(rec.point_values().begin() + static_cast<std::ptrdiff_t>(first_point), rec.point_values().end());
+    CmaesOptions c = o.cmaes;
+    c.starts = distinct_best(pts, vals, problem.bounds(), o.starts, o.start_separation);
+    c.seed = o.seed;
+    c.threads = o.threads;
+    const auto polish_budget =
+        o.polish == PolishKind::none ? 0 : static_cast<std::size_t>(std::round(o.polish_fraction * double(o.budget)));
+    const std::size_t global_end = end - std::min(polish_budget, end - rec.evaluations());
+    if (global_end > rec.evaluations()) {
+        c.max_evaluations = global_end - rec.evaluations();
+        res.cmaes_runs += run_cmaes(rec, c).runs;
+    }
+    res.global_evaluations = used() - res.ga_evaluations;
+    res.global_best = rec.best_value();
+
+    // 3. Polish; unused budget goes back to CMA-ES restarts (random means, a new seed each round),
+    //    followed by a polish of the new best if it moved.
+    std::uint64_t round = 0;
+    double polished_at = kInf;
+    while (rec.evaluations() < end) {
+        if (rec.best_value() < polished_at) {
+            polished_at = rec.best_value();
+            const std::size_t n = polish_best(rec, o, end - rec.evaluations(), &res);
+            res.polish_evaluations += n;
+            if (n == 0) break;
+        }
+        const std::size_t left = end - rec.evaluations();
+        if (left < kMinRestartBudget) break;
+        CmaesOptions r = o.cmaes;
+        r.seed = o.seed + 1000003 * ++round;
+        r.threads = o.threads;
+        r.max_evaluations = left - static_cast<std::size_t>(std::round(o.polish_fraction * double(left)));
+        if (r.max_evaluations < kMinRestartBudget) break;
+        res.cmaes_runs += run_cmaes(rec, r).runs;
+        res.global_evaluations += r.max_evaluations;
+    }
+    res.evaluations = used();
+    res.failures = rec.failures() - fail0;
+    if (rec.has_best()) {
+        res.best_x = rec.best_x();
+        res.best_value = rec.best_value();
+        res.status = RunStatus::completed;
+    } else {
+        res.best_value = kInf;
+        res.status = RunStatus::no_feasible_point;
+    }
+    return res;
+}
+
+}  // namespace gearopt::opt
