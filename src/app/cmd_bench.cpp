@@ -171,6 +171,7 @@ int run_bench(const BenchOptions& o) {
                           std::to_string(refined.evaluations) + " exact evaluations from that point (initial step 0.02, " +
                           refined.stop_reason + ")";
     j["best_known_before_refinement"] = best_over_runs;
+    j["best_known_x"] = refined.best_value < best_over_runs ? refined.best_x : best_run->best_x;
     j["error_definition"] = "relative error = (best-so-far exact objective - best_known) / best_known (a fraction, not %)";
     j["config"] = o.config;
     j["objective"] = opt::to_string(s.objective);
@@ -265,6 +266,9 @@ int run_bench(const BenchOptions& o) {
             mj["data_profile"] = dp;
         }
         mj["median_final_value_um"] = finals[finals.size() / 2];
+        mj["runs"] = nlohmann::json::array();  // each run's best design: reproducible best-known points
+        for (const auto& r : rs)
+            mj["runs"].push_back({{"seed", static_cast<long long>(r.seed)}, {"best_um", r.best_value}, {"best_x", r.best_x}});
         mj["median_run_seconds"] = secs[secs.size() / 2];
         summary.add(row);
         j["methods"].push_back(mj);

@@ -24,13 +24,10 @@ void backstop(const std::string& file, F&& validate) {
 }  // namespace
 
 namespace {
-// [pipeline]: budget, phase shares and the CMA-ES / minimax-polish settings (defaults: opt::PipelineOptions).
-void read_pipeline(const CaseConfig& config, OptimizeSettings& s) {
+// The pipeline's keys of [optimizer]: budget, phase shares and the CMA-ES / minimax-polish settings
+// (defaults: opt::PipelineOptions). Read after `polish` and `objective`.
+void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s) {
     opt::PipelineOptions& p = s.pipeline;
-    if (!s.polish) p.polish = opt::PolishKind::none;
-    const toml::table* t = config.document["pipeline"].as_table();
-    if (!t) return;
-    TableReader r(config.path, *t, "pipeline");
     p.budget = static_cast<std::size_t>(r.integer_or("budget", static_cast<long long>(p.budget),
                                                      [](long long v) { return v >= 10 && v <= 10000000; }, "10 <= budget <= 1e7"));
     p.ga_fraction = r.number_or("ga_fraction", p.ga_fraction, [](double v) { return v >= 0 && v <= 0.9; }, "0 <= ga_fraction <= 0.9");
@@ -40,13 +37,15 @@ void read_pipeline(const CaseConfig& config, OptimizeSettings& s) {
                                      "0 <= start_separation <= 3 (scaled units)");
     p.polish_fraction = r.number_or("polish_fraction", p.polish_fraction, [](double v) { return v >= 0 && v <= 0.9; },
                                     "0 <= polish_fraction <= 0.9");
-    const std::string k = r.string_or("polish", s.polish ? "automatic" : "none", {"automatic", "minimax", "bobyqa", "none"});
+    const std::string k = r.string_or("polish_method", "automatic", {"automatic", "minimax", "bobyqa", "none"});
     p.polish = k == "automatic" ? opt::PolishKind::automatic
                : k == "minimax" ? opt::PolishKind::minimax
                : k == "bobyqa"  ? opt::PolishKind::bobyqa
                                 : opt::PolishKind::none;
     if (p.polish == opt::PolishKind::minimax && s.objective != opt::GearObjective::peak_to_peak)
-        throw input_error(config.path, "pipeline.polish", "\"minimax\"", "the rule: the minimax polish needs objective = \"peak_to_peak\"");
+        throw input_error(file, "optimizer.polish_method", "\"minimax\"",
+                          "the rule: the minimax polish needs objective = \"peak_to_peak\"");
+    if (!s.polish) p.polish = opt::PolishKind::none;
     p.cmaes.sigma0 = r.number_or("sigma0", p.cmaes.sigma0, [](double v) { return v > 0 && v <= 1; }, "0 < sigma0 <= 1 (scaled units)");
     p.cmaes.sigma_start = r.number_or("sigma_start", p.cmaes.sigma_start, [](double v) { return v > 0 && v <= 1; },
                                       "0 < sigma_start <= 1 (scaled units)");
@@ -58,7 +57,6 @@ void read_pipeline(const CaseConfig& config, OptimizeSettings& s) {
                                            "1e-6 < trust_radius <= 0.5 (scaled units)");
     p.minimax.fd_step = r.number_or("fd_step", p.minimax.fd_step, [](double v) { return v > 0 && v <= 0.01; },
                                     "0 < fd_step <= 0.01 (scaled units)");
-    r.finish();
 }
 }  // namespace
 
@@ -101,6 +99,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         s.ga.bits_per_variable = {a, m, a, m, a, m, a, m};
         s.ga.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, [](long long v) { return v >= 0; }, "seed >= 0"));
         s.ga.threads = static_cast<unsigned>(r.integer_or("threads", 0, [](long long v) { return v >= 0 && v <= 256; }, "0 <= threads <= 256 (0 = all cores)"));
+        read_pipeline(f, r, s);
         r.finish();
     }
     if (const toml::table* t = config.document["surrogate"].as_table()) {
@@ -133,7 +132,6 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                                                     "0 < initial_step <= 0.5 (scaled units)");
         r.finish();
     }
-    read_pipeline(config, s);
     if (const toml::table* t = config.document["robust"].as_table()) {
         TableReader r(f, *t, "robust");
         reliability::RobustSettings rs;

@@ -16,10 +16,10 @@ namespace gearopt::opt {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double mirror(double v) {  // reflect into [0, 1] (period 2)
-    v = std::fmod(std::abs(v), 2.0);
-    return v > 1.0 ? 2.0 - v : v;
-}
+// Projection onto [0, 1]: a sample beyond a bound lands on it, so designs on the box faces (e.g. a
+// relief magnitude of exactly 0, where the optimum of case D sits) are reached with positive
+// probability; mirroring would keep the search strictly inside.
+double project(double v) { return std::clamp(v, 0.0, 1.0); }
 
 // Standard normal by Box-Muller from the shared Rng (written out: platform independent).
 struct Normal {
@@ -86,7 +86,7 @@ void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Ei
             Eigen::VectorXd z(N);
             for (Eigen::Index k = 0; k < N; ++k) z[k] = normal();
             xs[i] = m + sigma * (B * D.asDiagonal() * z);
-            for (Eigen::Index k = 0; k < N; ++k) xs[i][k] = mirror(xs[i][k]);
+            for (Eigen::Index k = 0; k < N; ++k) xs[i][k] = project(xs[i][k]);
             pts[i] = to_problem(b, xs[i]);
         }
         const std::vector<Evaluation> es = rec.evaluate_batch(pts, o.threads);

@@ -1,7 +1,8 @@
 // CMA-ES with restarts on the box scaled to [0,1]^d (docs/theory.md, continuous global phase):
 // (mu/mu_w, lambda) weighted recombination, cumulative step-size adaptation, rank-one and rank-mu
-// covariance updates (Hansen's tutorial defaults). Samples outside the box are mirrored back into it and
-// the mirrored point is both evaluated and used for the update (the mean stays inside).
+// covariance updates (Hansen's tutorial defaults). Samples outside the box are projected onto it and the
+// projected point is both evaluated and used for the update (the mean stays inside; optima on a face of
+// the box, such as a zero relief magnitude, are reachable).
 //
 // Multi-start: the first runs start from the given designs (e.g. the surrogate GA's best distinct
 // designs) with step size sigma_start; later runs start from uniform random means with sigma0 and a
