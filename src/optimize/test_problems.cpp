@@ -86,4 +86,45 @@ double Sphere::distance_to_minimiser(std::span<const double> x) const {
     return distance(x, std::vector<double>(dimension_, 0.0));
 }
 
+ChebyshevApproximation::ChebyshevApproximation(Target target) : target_(target) {
+    for (int i = 0; i <= 400; ++i) t_.push_back(-1.0 + i / 200.0);
+    if (target_ == Target::exp_line) t_.push_back(std::log(std::sinh(1.0)));
+}
+
+Bounds ChebyshevApproximation::bounds() const {
+    if (target_ == Target::exp_line) return Bounds{{0.0, -1.0}, {3.0, 3.0}};
+    return Bounds{{-1.0, -1.0, -1.0}, {1.0, 1.0, 2.0}};
+}
+
+std::optional<CurveEvaluation> ChebyshevApproximation::evaluate_curve(std::span<const double> x) const {
+    check_size(x, dimension(), "ChebyshevApproximation");
+    CurveEvaluation c;
+    double worst = 0.0;
+    for (double t : t_) {
+        const double f = target_ == Target::exp_line ? std::exp(t) : std::abs(t);
+        const double p = target_ == Target::exp_line ? x[0] + x[1] * t : x[0] + x[1] * t + x[2] * t * t;
+        c.curve.push_back(f - p);
+        worst = std::max(worst, std::abs(f - p));
+    }
+    for (std::size_t k = 0, n = c.curve.size(); k < n; ++k) c.curve.push_back(-c.curve[k]);
+    c.value = 2.0 * worst;
+    return c;
+}
+
+std::optional<double> ChebyshevApproximation::evaluate(std::span<const double> x) const { return evaluate_curve(x)->value; }
+
+std::vector<double> ChebyshevApproximation::minimiser() const {
+    if (target_ == Target::abs_quadratic) return {0.125, 0.0, 1.0};
+    const double b = std::sinh(1.0);
+    return {(std::exp(-1.0) + 2.0 * b - b * std::log(b)) / 2.0, b};
+}
+
+double ChebyshevApproximation::minimum_value() const {
+    if (target_ == Target::abs_quadratic) return 0.25;
+    const std::vector<double> m = minimiser();
+    return 2.0 * (std::exp(-1.0) - m[0] + m[1]);
+}
+
+double ChebyshevApproximation::distance_to_minimiser(std::span<const double> x) const { return distance(x, minimiser()); }
+
 }  // namespace gearopt::opt

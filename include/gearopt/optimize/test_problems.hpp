@@ -4,6 +4,13 @@
 //   Rosenbrock (d-D, [-2.048, 2.048]^d): sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2, minimum 0 at (1,...,1).
 //   Rastrigin (d-D, [-5.12, 5.12]^d): 10 d + sum (x_i^2 - 10 cos 2 pi x_i), minimum 0 at 0.
 //   Sphere (d-D, [-5, 5]^d): sum x_i^2, minimum 0 at 0.
+// Minimax (Chebyshev) problems with a curve (Problem::has_curve), docs/theory.md: the best uniform
+// polynomial approximation of f(t) on [-1, 1], as the peak-to-peak of the curve {e_k, -e_k}, e_k =
+// f(t_k) - p(t_k) on a grid t_k (so the value is 2 max_k |e_k|):
+//   ChebyshevExpLine: f = e^t, p = a + b t, (a, b) in [0, 3] x [-1, 3]. Equioscillation at -1, ln(sinh 1)
+//     and 1 (all on the grid): b = sinh 1, a = (1/e + 2b - b ln b)/2, error E = 1/e - a + b = 0.27880...
+//   ChebyshevAbsQuadratic: f = |t|, p = a + b t + c t^2 in [-1, 1] x [-1, 1] x [-1, 2]: p = t^2 + 1/8,
+//     error 1/8 (extremes at 0, +-1/2, +-1).
 #pragma once
 
 #include "gearopt/optimize/problem.hpp"
@@ -69,6 +76,26 @@ public:
 
 private:
     std::size_t dimension_;
+};
+
+/// Best uniform approximation of f on [-1, 1] by a polynomial of degree dimension() - 1 (see above).
+class ChebyshevApproximation : public AnalyticProblem {
+public:
+    enum class Target { exp_line, abs_quadratic };
+    explicit ChebyshevApproximation(Target target);
+    std::size_t dimension() const override { return target_ == Target::exp_line ? 2 : 3; }
+    Bounds bounds() const override;
+    std::optional<double> evaluate(std::span<const double> x) const override;
+    bool has_curve() const override { return true; }
+    std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
+    std::string name() const override { return target_ == Target::exp_line ? "chebyshev e^t line" : "chebyshev |t| quadratic"; }
+    double minimum_value() const override;  ///< 2 E (the peak-to-peak of {e, -e})
+    double distance_to_minimiser(std::span<const double> x) const override;
+    std::vector<double> minimiser() const;
+
+private:
+    Target target_;
+    std::vector<double> t_;  // grid: 401 uniform points, plus ln(sinh 1) for e^t
 };
 
 }  // namespace gearopt::opt

@@ -1,0 +1,135 @@
+// The default optimizer (pipeline.hpp) and its parts: CMA-ES with restarts, the minimax trust-region
+// polish, on analytic problems with closed-form optima (minimax and smooth), with the shipped defaults.
+#include <catch2/catch.hpp>
+
+#include <gearopt/optimize/binary_ga.hpp>
+#include <gearopt/optimize/cmaes.hpp>
+#include <gearopt/optimize/minimax.hpp>
+#include <gearopt/optimize/pipeline.hpp>
+#include <gearopt/optimize/test_problems.hpp>
+
+#include <cmath>
+
+using namespace gearopt::opt;
+using Target = ChebyshevApproximation::Target;
+
+namespace {
+/// Counts the curve entries within `tol` of the maximum or the minimum (equioscillation check).
+std::size_t active_extremes(const ChebyshevApproximation& p, const std::vector<double>& x, double tol) {
+    const CurveEvaluation c = *p.evaluate_curve(x);
+    const std::size_t n = c.curve.size() / 2;  // the first half: e_k
+    double hi = 0.0;
+    for (std::size_t k = 0; k < n; ++k) hi = std::max(hi, std::abs(c.curve[k]));
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < n; ++k)
+        if (std::abs(c.curve[k]) >= hi - tol) ++count;
+    return count;
+}
+}  // namespace
+
+TEST_CASE("Chebyshev test problems: the closed-form minimiser has the closed-form value", "[exact]") {
+    const ChebyshevApproximation e(Target::exp_line), a(Target::abs_quadratic);
+    CHECK(e.minimum_value() / 2 == Approx(0.27880).margin(5e-6));
+    CHECK(*e.evaluate(e.minimiser()) == Approx(e.minimum_value()).epsilon(1e-12));
+    CHECK(*a.evaluate(a.minimiser()) == Approx(0.25).epsilon(1e-12));
+    // Equioscillation: degree n + 2 alternation points (3 for the line, 5 counted for |t| by a quadratic).
+    CHECK(active_extremes(e, e.minimiser(), 1e-9) == 3);
+    CHECK(active_extremes(a, a.minimiser(), 1e-9) == 5);
+}
+
+TEST_CASE("minimax polish reaches the best uniform approximations from a poor start", "[known-optimum]") {
+    for (const Target t : {Target::exp_line, Target::abs_quadratic}) {
+        const ChebyshevApproximation p(t);
+        const std::vector<double> start = t == Target::exp_line ? std::vector<double>{2.0, 0.0} : std::vector<double>{0.5, 0.5, 0.0};
+        const PolishResult r = minimax_polish(p, start, MinimaxPolishOptions{});
+        INFO(p.name() << ": " << r.best_value << " after " << r.evaluations << " evaluations, " << r.stop_reason);
+        CHECK(r.evaluations <= MinimaxPolishOptions{}.max_evaluations);
+        CHECK(r.best_value == Approx(p.minimum_value()).epsilon(1e-6));
+        CHECK(p.distance_to_minimiser(r.best_x) < 1e-4);
+    }
+}
+
+TEST_CASE("BOBYQA on the same minimax problems stalls above the minimax polish", "[known-optimum]") {
+    // Why the default polish is the minimax one for peak-to-peak objectives: on the kinked objective
+    // BOBYQA's quadratic model does no better with the same budget.
+    const ChebyshevApproximation p(Target::abs_quadratic);
+    const std::vector<double> start{0.5, 0.5, 0.0};
+    PolishOptions b;
+    b.max_evaluations = 300;
+    const PolishResult rb = polish(p, start, b);
+    const PolishResult rm = minimax_polish(p, start, MinimaxPolishOptions{});
+    INFO("bobyqa " << rb.best_value << ", minimax " << rm.best_value);
+    CHECK(rm.best_value <= rb.best_value);
+}
+
+TEST_CASE("the default pipeline finds the closed-form minimax optima", "[known-optimum]") {
+    for (const Target t : {Target::exp_line, Target::abs_quadratic}) {
+        const ChebyshevApproximation p(t);
+        const PipelineOptions o;  // the shipped defaults
+        const PipelineResult r = run_pipeline(p, o);
+        INFO(p.name() << ": " << r.best_value << ", polish " << r.polish_used << " (" << r.polish_stop_reason << ")");
+        REQUIRE(r.status == RunStatus::completed);
+        CHECK(r.evaluations <= o.budget);
+        CHECK(r.polish_used == "minimax");
+        CHECK(r.best_value == Approx(p.minimum_value()).epsilon(1e-6));
+    }
+}
+
+TEST_CASE("the default pipeline finds smooth optima (BOBYQA polish, no curve)", "[known-optimum]") {
+    const Branin branin;
+    const Rosenbrock rosen(4);
+    const Sphere sphere(8);
+    for (const AnalyticProblem* p : {static_cast<const AnalyticProblem*>(&branin), static_cast<const AnalyticProblem*>(&rosen),
+                                     static_cast<const AnalyticProblem*>(&sphere)}) {
+        const PipelineResult r = run_pipeline(*p, PipelineOptions{});
+        INFO(p->name() << ": " << r.best_value << ", polish " << r.polish_used);
+        CHECK(r.evaluations <= PipelineOptions{}.budget);
+        CHECK(r.polish_used == "bobyqa");
+        CHECK(r.best_value - p->minimum_value() < 1e-6);
+    }
+}
+
+TEST_CASE("CMA-ES with restarts: sphere and Rastrigin minima, budget, determinism across threads", "[known-optimum]") {
+    CmaesOptions o;
+    o.max_evaluations = 3000;
+    o.seed = 3;
+    const CmaesResult s = run_cmaes(Sphere(8), o);
+    CHECK(s.evaluations == 3000);
+    CHECK(s.best_value < 1e-8);
+    const Rastrigin rastrigin(4);
+    o.max_evaluations = 4000;
+    const CmaesResult r1 = run_cmaes(rastrigin, o);
+    CHECK(r1.runs > 1);  // restarts happened
+    CHECK(r1.best_value < 1.0 + 1e-6);  // the global basin or a neighbour one (value 0 or 1)
+    o.threads = 2;
+    const CmaesResult r2 = run_cmaes(rastrigin, o);
+    CHECK(r1.best_value == r2.best_value);
+    CHECK(r1.best_x == r2.best_x);
+}
+
+TEST_CASE("the pipeline is deterministic for any thread count and respects the budget", "[determinism]") {
+    const Rastrigin p(4);
+    PipelineOptions o;
+    o.budget = 600;
+    o.seed = 7;
+    EvaluationRecorder a(p), b(p);
+    const PipelineResult r1 = run_pipeline(a, o);
+    o.threads = 2;
+    const PipelineResult r2 = run_pipeline(b, o);
+    CHECK(a.evaluations() <= 600);
+    CHECK(r1.best_value == r2.best_value);
+    CHECK(r1.best_x == r2.best_x);
+    REQUIRE(a.trace().size() == b.trace().size());
+    for (std::size_t i = 0; i < a.trace().size(); ++i) CHECK(a.trace()[i].value == b.trace()[i].value);
+}
+
+TEST_CASE("distinct_best keeps the best designs at least the separation apart", "[exact]") {
+    const Bounds b{{0.0, 0.0}, {10.0, 10.0}};
+    const std::vector<std::vector<double>> pts{{1, 1}, {1.2, 1}, {5, 5}, {9, 9}, {5.1, 5}};
+    const std::vector<double> vals{1.0, 0.5, 2.0, 3.0, 1.5};
+    const auto c = distinct_best(pts, vals, b, 3, 0.1);
+    REQUIRE(c.size() == 3);
+    CHECK(c[0] == std::vector<double>{1.2, 1});
+    CHECK(c[1] == std::vector<double>{5.1, 5});
+    CHECK(c[2] == std::vector<double>{9, 9});
+}
