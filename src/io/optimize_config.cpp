@@ -53,6 +53,8 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
                                                            "lambda = 0 (4 + 3 ln d) or 4 <= lambda <= 10000"));
     p.cmaes.ipop_factor = r.number_or("ipop_factor", p.cmaes.ipop_factor, [](double v) { return v >= 1 && v <= 10; },
                                       "1 <= ipop_factor <= 10");
+    p.cmaes.stall_generations = static_cast<std::size_t>(r.integer_or(
+        "stall_generations", 0, [](long long v) { return v >= 0 && v <= 100000; }, "0 (automatic) <= stall_generations <= 100000"));
     p.minimax.initial_radius = r.number_or("trust_radius", p.minimax.initial_radius, [](double v) { return v > 1e-6 && v <= 0.5; },
                                            "1e-6 < trust_radius <= 0.5 (scaled units)");
     p.minimax.fd_step = r.number_or("fd_step", p.minimax.fd_step, [](double v) { return v > 0 && v <= 0.01; },

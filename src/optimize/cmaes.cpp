@@ -74,7 +74,8 @@ void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Ei
     const Strategy s(n, lambda);
     Eigen::MatrixXd C = Eigen::MatrixXd::Identity(N, N), B = C;
     Eigen::VectorXd D = Eigen::VectorXd::Ones(N), ps = Eigen::VectorXd::Zero(N), pc = ps;
-    const std::size_t stall = 10 + static_cast<std::size_t>(std::ceil(30.0 * double(n) / double(lambda)));
+    const std::size_t stall = o.stall_generations ? o.stall_generations
+                                                  : 10 + static_cast<std::size_t>(std::ceil(30.0 * double(n) / double(lambda)));
     double run_best = kInf;
     std::size_t since_improvement = 0;
     std::vector<double> gen_best;

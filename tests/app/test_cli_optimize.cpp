@@ -19,6 +19,7 @@ std::string short_case_d(const test::TempDir& tmp, const std::string& extra_repl
     std::string t = test::read_file(test::source_path("configs/paper_case_d.toml"));
     t = std::regex_replace(t, std::regex("iterations = 100"), "iterations = 12");
     t = std::regex_replace(t, std::regex("max_evaluations = 298"), "max_evaluations = 40");
+    t = std::regex_replace(t, std::regex("budget = 1000"), "budget = 300");
     if (!extra_replace_from.empty()) t = std::regex_replace(t, std::regex(extra_replace_from), extra_replace_to);
     t += "\n[fem]\nrefinement = 0.5\n";
     return tmp.write("case_d.toml", t);
@@ -39,7 +40,9 @@ TEST_CASE("optimize writes a certified result that gearopt ste reproduces to 1e-
     CHECK_THAT(out, Contains("Table 5") && Contains("reduction"));
     const auto r = nlohmann::json::parse(test::read_file(dir + "/result.json"));
     CHECK(r["certified"].get<bool>());
-    CHECK(r["exact_evaluations"].get<long long>() <= 100 + 9 * 12 + 40 + 2);
+    CHECK(r["strategy"] == "pipeline");
+    CHECK(r["exact_evaluations"].get<long long>() <= 300 + 2);  // the pipeline's budget + baseline and certification
+    CHECK(r["polish"]["algorithm"] == "minimax");
     CHECK(r["ste_peak_to_peak_um"].get<double>() < r["baseline_peak_to_peak_um"].get<double>());
     const std::string sdir = (tmp.path / "ste").string();
     REQUIRE(test::run_gearopt("ste " + cfg + " --relief " + dir + "/result.json --out " + sdir, out, tmp) == 0);
@@ -53,7 +56,7 @@ TEST_CASE("the same seed gives the same result with 1 and 2 threads", "[app][cli
     test::TempDir tmp;
     const std::string cfg = short_case_d(tmp);
     std::string out;
-    for (const char* strategy : {"ga", "surrogate"}) {
+    for (const char* strategy : {"ga", "surrogate", "pipeline"}) {
         const std::string d1 = (tmp.path / (std::string(strategy) + "1")).string(), d2 = (tmp.path / (std::string(strategy) + "2")).string();
         const std::string base = std::string("optimize ") + cfg + " --strategy " + strategy + " --seed 5 --no-polish ";
         REQUIRE(test::run_gearopt(base + "--threads 1 --out " + d1, out, tmp) == 0);
@@ -77,6 +80,9 @@ TEST_CASE("invalid optimizer options are refused with field, value and rule", "[
         {"exact_per_generation = 9", "exact_per_generation = 50", "surrogate.exact_per_generation = 50"},
         {"infill = \"lower_confidence_bound\"", "infill = \"ei\"", "surrogate.infill = \"ei\""},
         {"algorithm = \"bobyqa\"", "algorithm = \"cobyla\"", "polish.algorithm = \"cobyla\""},
+        {"budget = 1000", "budget = 5", "optimizer.budget = 5"},
+        {"seed = 1", "seed = 1\npolish_method = \"cobyla\"", "optimizer.polish_method = \"cobyla\""},
+        {"seed = 1", "seed = 1\nga_fraction = 0.95", "optimizer.ga_fraction = 0.95"},
         {"seed = 1", "seed = 1\nsede = 2", "optimizer.sede"}};
     int k = 0;
     for (const auto& [from, to, expect] : cases) {

@@ -30,6 +30,8 @@ struct CmaesOptions {
     std::vector<std::vector<double>> starts;  ///< problem units; the means of the first runs
     double tol_x = 1e-6;                 ///< a run ends when sigma * sqrt(max eigenvalue) < tol_x
     double tol_fun = 1e-9;               ///< ... or its generation-best values span < tol_fun (relative)
+    std::size_t stall_generations = 0;   ///< ... or its best has not improved for this many generations;
+                                         ///< 0 = 10 + ceil(30 d / lambda) (Hansen's TolStagnation-like)
     std::uint64_t seed = 1;
     unsigned threads = 1;                ///< evaluation threads (0 = hardware); results do not depend on it
 
