@@ -33,6 +33,7 @@ struct BenchOptions {
     std::string config;
     std::optional<long long> seeds, budget;
     long long first_seed = 1;
+    std::optional<double> best_known;
     std::optional<std::string> methods, out;
     bool quick = false;
     double extra_cost_ms = 0.0;
@@ -91,6 +92,8 @@ int run_bench(const BenchOptions& o) {
     const long long seeds = o.seeds.value_or(o.quick ? 3 : 15);
     const long long budget = o.budget.value_or(o.quick ? 1000 : 5000);
     require(seeds >= 1 && seeds <= 1000, "--seeds", "N", seeds, "the rule: 1 <= N <= 1000");
+    if (o.best_known)
+        require(std::isfinite(*o.best_known) && *o.best_known > 0.0, "--best-known", "X", *o.best_known, "the rule: X > 0");
     require(o.first_seed >= 0 && o.first_seed <= 1000000000, "--first-seed", "N", o.first_seed,
             "the rule: 0 <= N <= 1e9");
     require(budget >= 100 && budget <= 1000000, "--budget", "N", budget, "the rule: 100 <= N <= 1000000");
@@ -154,7 +157,11 @@ int run_bench(const BenchOptions& o) {
     std::cerr << "gearopt bench: refining the best-known value (BOBYQA, 3000 evaluations, from the best point of "
               << best_run->method << " seed " << best_run->seed << ")...\n";
     const opt::PolishResult refined = opt::polish(base, best_run->best_x, refine);
-    const double best_known = std::min(best_over_runs, refined.best_value);
+    const double found = std::min(best_over_runs, refined.best_value);
+    // A given best-known makes tables of separate runs comparable; a run that beats it says so.
+    const double best_known = o.best_known ? std::min(*o.best_known, found) : found;
+    if (o.best_known && found < *o.best_known)
+        std::fprintf(stderr, "gearopt bench: this run found %.9g um, below --best-known %.9g: using it\n", found, *o.best_known);
     require(best_known > 0.0, "gearopt bench", "best_known", best_known, "the rule: a positive objective (relative errors)");
 
     // Break-even of surrogate-ga against paper-ga.
@@ -171,6 +178,8 @@ int run_bench(const BenchOptions& o) {
                           std::to_string(refined.evaluations) + " exact evaluations from that point (initial step 0.02, " +
                           refined.stop_reason + ")";
     j["best_known_before_refinement"] = best_over_runs;
+    j["best_known_found_here"] = found;
+    if (o.best_known) j["best_known_how"] = "given by --best-known (" + io::num(*o.best_known, 10) + " um); found here: " + io::num(found, 10) + " um";
     j["best_known_x"] = refined.best_value < best_over_runs ? refined.best_x : best_run->best_x;
     j["error_definition"] = "relative error = (best-so-far exact objective - best_known) / best_known (a fraction, not %)";
     j["config"] = o.config;
@@ -411,6 +420,9 @@ Command register_bench(CLI::App& app) {
                     "first seed: seeds N0 .. N0 + seeds - 1 (default 1; tune on 1-15, confirm on e.g. 101-115)");
     sub->add_option("--budget", o->budget, "exact evaluations per run (default 5000; --quick: 1000)");
     sub->add_option("--methods", o->methods, "comma-separated subset of: " + names + " (default: all)");
+    sub->add_option("--best-known", o->best_known,
+                    "reference value [objective units] for the relative errors (default: the best of this run, refined); "
+                    "a lower value found here replaces it");
     sub->add_flag("--quick", o->quick, "CI-sized run: 3 seeds, budget 1000, all methods");
     sub->add_option("--extra-cost-ms", o->extra_cost_ms,
                     "sleep X ms in every exact evaluation: simulates an expensive external FE code (default 0)");
