@@ -96,12 +96,16 @@ std::optional<CurveEvaluation> GearReliefProblem::evaluate_curve(std::span<const
     CurveEvaluation c;
     c.value = e.peak_to_peak_um();
     if (!std::isfinite(c.value)) return std::nullopt;
-    // The located extremes are entries of their own: they move between the samples as x changes, but
-    // "the curve's maximum" is one function of x (differentiable where the argmax does not switch).
-    c.curve.reserve(static_cast<std::size_t>(e.ste_mm.size()) + 2);
-    for (Eigen::Index i = 0; i < e.ste_mm.size(); ++i) c.curve.push_back(1e3 * e.ste_mm[i]);
-    c.curve.push_back(1e3 * e.ste_max_mm);
-    c.curve.push_back(1e3 * e.ste_min_mm);
+    // The samples (group 0, at fixed positions), then every located curve point (group 1 + its kind, at
+    // its L0): all local extremes of the continuous curve, not only the global ones, so a minimax step
+    // that lowers one maximum sees the others rise (the exchange of extreme positions).
+    auto add = [&c](double ste_mm, int group, double position) {
+        c.curve.push_back(1e3 * ste_mm);
+        c.group.push_back(group);
+        c.position.push_back(position);
+    };
+    for (Eigen::Index i = 0; i < e.ste_mm.size(); ++i) add(e.ste_mm[i], 0, static_cast<double>(i));
+    for (const contact::CurvePoint& p : e.curve_points) add(p.ste_mm, 1 + static_cast<int>(p.kind), p.L0);
     return c;
 }
 

@@ -95,6 +95,24 @@ std::vector<double> to_problem(const Bounds& b, const std::vector<double>& u) {
     return x;
 }
 
+// For each entry of `base`, the matching entry of `other` (by index, or by group and nearest position);
+// -1 if none.
+std::vector<std::ptrdiff_t> match(const CurveEvaluation& base, const CurveEvaluation& other) {
+    std::vector<std::ptrdiff_t> m(base.curve.size(), -1);
+    if (base.group.empty() || other.group.empty()) {
+        if (base.curve.size() == other.curve.size())
+            for (std::size_t k = 0; k < m.size(); ++k) m[k] = static_cast<std::ptrdiff_t>(k);
+        return m;
+    }
+    for (std::size_t k = 0; k < m.size(); ++k) {
+        double best = kInf;
+        for (std::size_t j = 0; j < other.curve.size(); ++j)
+            if (other.group[j] == base.group[k] && std::abs(other.position[j] - base.position[k]) < best)
+                best = std::abs(other.position[j] - base.position[k]), m[k] = static_cast<std::ptrdiff_t>(j);
+    }
+    return m;
+}
+
 struct State {
     EvaluationRecorder* recorder = nullptr;
     const Bounds* bounds = nullptr;
@@ -102,7 +120,7 @@ struct State {
     double best = kInf;
     std::vector<double> best_x;
 
-    Evaluation eval(const std::vector<double>& u, std::vector<double>& curve) {
+    Evaluation eval(const std::vector<double>& u, CurveEvaluation& curve) {
         const std::vector<double> x = to_problem(*bounds, u);
         const Evaluation e = recorder->evaluate_curve(x, curve);
         ++evaluations;
@@ -145,7 +163,7 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
     State st;
     st.recorder = &recorder;
     st.bounds = &b;
-    std::vector<double> r, probe;
+    CurveEvaluation r, probe;
     Evaluation cur = st.eval(u, r);
     res.start_value = cur.value;
     double radius = options.initial_radius;
@@ -160,15 +178,17 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
         }
         if (need_gradient) {
             if (st.evaluations + d + 1 > options.max_evaluations) break;  // a gradient and one step
-            lm.r = r;
-            lm.g.assign(r.size(), std::vector<double>(d, 0.0));
+            lm.r = r.curve;
+            lm.g.assign(r.curve.size(), std::vector<double>(d, 0.0));
             for (std::size_t i = 0; i < d; ++i) {
                 // Forward difference into the box (backward at the upper bound).
                 const double h = u[i] + options.fd_step <= 1.0 ? options.fd_step : -options.fd_step;
                 std::vector<double> up = u;
                 up[i] += h;
-                if (!st.eval(up, probe).ok || probe.size() != r.size()) continue;  // derivative unknown: 0
-                for (std::size_t k = 0; k < r.size(); ++k) lm.g[k][i] = (probe[k] - r[k]) / h;
+                if (!st.eval(up, probe).ok) continue;  // derivatives unknown: 0
+                const std::vector<std::ptrdiff_t> m = match(r, probe);
+                for (std::size_t k = 0; k < m.size(); ++k)
+                    if (m[k] >= 0) lm.g[k][i] = (probe.curve[static_cast<std::size_t>(m[k])] - r.curve[k]) / h;
             }
             need_gradient = false;
         }
@@ -183,10 +203,10 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
         }
         std::vector<double> un(d);
         for (std::size_t i = 0; i < d; ++i) un[i] = std::clamp(u[i] + p[i], 0.0, 1.0);
-        std::vector<double> rn;
+        CurveEvaluation rn;
         const Evaluation e = st.eval(un, rn);
         const double ratio = e.ok ? (cur.value - e.value) / predicted : -kInf;
-        if (e.ok && e.value < cur.value && rn.size() == r.size()) {
+        if (e.ok && e.value < cur.value) {
             u = un, cur = e, r = std::move(rn);
             need_gradient = true;
         }

@@ -90,15 +90,18 @@ std::optional<CurveEvaluation> Problem::evaluate_curve(std::span<const double> /
     throw std::logic_error("Problem '" + name() + "' has no curve (has_curve() is false)");
 }
 
-Evaluation EvaluationRecorder::evaluate_curve(std::span<const double> x, std::vector<double>& curve) {
+Evaluation EvaluationRecorder::evaluate_curve(std::span<const double> x, CurveEvaluation& curve) {
     Evaluation e = Evaluation::failure();
-    curve.clear();
+    curve = CurveEvaluation{};
     try {
         if (std::optional<CurveEvaluation> c = problem_.evaluate_curve(x);
             c && std::isfinite(c->value) && !c->curve.empty() &&
             std::all_of(c->curve.begin(), c->curve.end(), [](double v) { return std::isfinite(v); })) {
+            require(c->group.size() == c->position.size() && (c->group.empty() || c->group.size() == c->curve.size()),
+                    "Problem '" + problem_.name() + "'", "curve group/position sizes", c->group.size(),
+                    "empty, or one per curve entry");
             e = Evaluation{c->value, true};
-            curve = std::move(c->curve);
+            curve = std::move(*c);
         }
     } catch (const NumericalError&) {
         e = Evaluation::failure();

@@ -30,8 +30,8 @@ public:
     Bounds bounds() const override { return bounds_; }
     std::optional<double> evaluate(std::span<const double> x) const override;
     std::string name() const override { return "gear relief (" + to_string(objective_) + ")"; }
-    /// The peak-to-peak objective is a minimax one: its curve is the N STE samples then the located
-    /// maximum and minimum of the continuous curve [µm] (N + 2 entries of fixed meaning).
+    /// The peak-to-peak objective is a minimax one: its curve is the N STE samples, then every located
+    /// point of the continuous curve [µm], matched between evaluations by kind and position L0.
     bool has_curve() const override { return objective_ == GearObjective::peak_to_peak; }
     std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
 

@@ -31,6 +31,11 @@ struct Bounds {
 struct CurveEvaluation {
     double value = 0.0;          ///< exactly what Problem::evaluate returns at the same x
     std::vector<double> curve;   ///< r(x): max - min equals value up to rounding
+    /// Optional (empty, or one per entry): which entry of another evaluation is "the same" entry. Two
+    /// entries match if they have the same group and the nearest position within it (e.g. a located
+    /// extreme of the curve that moves a little as x changes). Empty: entries match by index.
+    std::vector<int> group;
+    std::vector<double> position;
 };
 
 class Problem {
@@ -48,8 +53,8 @@ public:
     [[nodiscard]] virtual bool has_curve() const { return false; }
     /// The objective and the curve values r(x) (same units as the objective) of one exact evaluation,
     /// max - min of the curve = the value up to rounding; nullopt (or a NumericalError) = the evaluation
-    /// failed. Entry k must be the same function of x for every x (fixed length), since a minimax
-    /// polish differentiates the entries one by one. Default: not available (throws std::logic_error).
+    /// failed. A minimax polish differentiates the entries one by one, matching them between evaluations
+    /// by index or by (group, position). Default: not available (throws std::logic_error).
     [[nodiscard]] virtual std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const;
 };
 
@@ -88,8 +93,8 @@ public:
     /// One exact evaluation (calling thread), recorded.
     Evaluation evaluate(std::span<const double> x);
     /// One exact evaluation of the curve (Problem::evaluate_curve), recorded as one evaluation whose
-    /// value is the problem's objective. `curve` is cleared on failure.
-    Evaluation evaluate_curve(std::span<const double> x, std::vector<double>& curve);
+    /// value is the problem's objective. `curve` is emptied on failure.
+    Evaluation evaluate_curve(std::span<const double> x, CurveEvaluation& curve);
 
     /// Exact evaluation of a batch (#points x dimension) on `threads` worker threads (0 = hardware).
     /// Results by index; recorded in index order. Each entry's time is its completion time, made

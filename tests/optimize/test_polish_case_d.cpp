@@ -1,0 +1,40 @@
+// Regression: the default polish (minimax trust region, with the pipeline's default polish share of the
+// default budget) improves a fixed GA champion of paper case D by a stated margin, and does better
+// than BOBYQA with the same budget there.
+#include <catch2/catch.hpp>
+
+#include "support/test_support.hpp"
+
+#include <gearopt/io/optimize_config.hpp>
+#include <gearopt/optimize/gear_problem.hpp>
+#include <gearopt/optimize/minimax.hpp>
+#include <gearopt/optimize/pipeline.hpp>
+
+using namespace gearopt;
+
+TEST_CASE("minimax polish improves the surrogate GA champion of case D by >= 0.02 um", "[reference][slow]") {
+    const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
+    const io::OptimizeSettings s = io::read_optimize_settings(c.config);
+    const opt::GearReliefProblem problem(test::model_of(c, 1.0), s.shape, s.objective, c.config.pair.torque_Nmm,
+                                         s.max_magnitude_um);
+    // `gearopt optimize configs/paper_case_d.toml --strategy surrogate --no-polish --seed 1` (1000 exact
+    // evaluations): p-p 1.5338208518778582 um at the default FE mesh.
+    const std::vector<double> champion{31.001605710824457, 14.375, 24.19212524817192, 11.25,
+                                       29.78310318352925,  8.75,   22.892712845325896, 3.75};
+    const double start = *problem.evaluate(champion);
+    CHECK(start == Approx(1.5338208518778582).epsilon(1e-9));
+    const opt::PipelineOptions defaults;
+    opt::MinimaxPolishOptions m = defaults.minimax;
+    m.max_evaluations = static_cast<std::size_t>(defaults.polish_fraction * double(defaults.budget));
+    const opt::PolishResult r = opt::minimax_polish(problem, champion, m);
+    opt::PolishOptions b = s.polish_options;
+    b.max_evaluations = m.max_evaluations;
+    const opt::PolishResult rb = opt::polish(problem, champion, b);
+    INFO("start " << start << " um; minimax " << r.best_value << " um in " << r.evaluations << " evaluations ("
+                  << r.stop_reason << "); BOBYQA " << rb.best_value << " um in " << rb.evaluations);
+    CHECK(r.evaluations <= m.max_evaluations);
+    CHECK(start - r.best_value >= 0.02);  // measured: 1.53382 -> 1.50795 um in 85 evaluations (BOBYQA: 1.52584 in 144)
+    CHECK(r.best_value < rb.best_value);
+    // Certified: the returned value is the exact evaluation of the returned design.
+    CHECK(*problem.evaluate(r.best_x) == r.best_value);
+}
