@@ -1,6 +1,7 @@
 // The paper's GA on functions with known optima (fixed seeds, stated targets), against random search
 // with the same budget, and determinism across thread counts.
 #include <algorithm>
+#include <iomanip>
 #include <catch2/catch.hpp>
 #include <memory>
 
@@ -130,4 +131,17 @@ TEST_CASE("online and offline performance follow eqs. 19-20", "[exact]") {
         CHECK(r.history[g].offline >= r.history.back().best);  // mean of running bests >= final best
         CHECK(r.history[g].offline <= r.history[g - 1].offline);  // running best never increases
     }
+}
+
+TEST_CASE("the paper's GA is unchanged: a seeded run gives the recorded result bit for bit", "[exact]") {
+    // Recorded with the GA of the paper as shipped before the default pipeline was added (the same
+    // value from `gearopt optimize configs/paper_case_d.toml --strategy ga --no-polish --seed 1`: 1.5665077815470023
+    // um on both builds). strategy = "ga" must stay this algorithm.
+    const Rastrigin p(8);
+    GaOptions o = paper_options(BinaryCode::gray, 11);
+    o.n_iter = 30;
+    o.seed = 4;
+    const GaResult r = run_ga(p, o);
+    INFO(std::setprecision(17) << r.best_value);
+    CHECK(r.best_value == 30.128545246503975);
 }
