@@ -1,6 +1,6 @@
-// `gearopt optimize CONFIG [--strategy ga|surrogate] [--polish|--no-polish] [--seed N] [--out DIR]`:
-// the paper's GA or the Kriging-prescreened GA on the 8 relief parameters, then an NLopt polish; every
-// reported value is an exact evaluation ("certified"). Writes result.json, history.csv and SVG plots.
+// `gearopt optimize CONFIG [--strategy pipeline|surrogate|ga] [--polish|--no-polish] [--seed N] [--out DIR]`:
+// the default pipeline (opt::run_pipeline), or the paper's GA or the Kriging-prescreened GA then an NLopt
+// polish, on the 8 relief parameters; every reported value is an exact evaluation ("certified"). Writes result.json, history.csv and SVG plots.
 #include "commands.hpp"
 #include "common.hpp"
 
@@ -256,12 +256,14 @@ int run_optimize(const OptimizeOptions& o) {
 
 Command register_optimize(CLI::App& app) {
     auto o = std::make_shared<OptimizeOptions>();
-    auto* sub = app.add_subcommand("optimize", "Optimise tip and root relief (paper's GA or Kriging-prescreened GA, NLopt polish)");
+    auto* sub = app.add_subcommand("optimize", "Optimise tip and root relief (default pipeline, paper's GA or Kriging-prescreened GA)");
     sub->add_option("config", o->config, "case file (TOML) with optional [optimizer], [surrogate], [polish] sections")->required();
     sub->add_option("--strategy", o->strategy,
-                    "ga: the paper's GA, every string evaluated exactly; surrogate: offspring prescreened by Kriging, "
-                    "only the best evaluated exactly (default: [optimizer] strategy, else surrogate)");
-    sub->add_flag("--polish", o->polish_on, "run the NLopt local polish from the GA champion (default: [optimizer] polish, else on)");
+                    "pipeline: surrogate GA screening, CMA-ES multi-start and the minimax polish on one exact-evaluation "
+                    "budget; ga: the paper's GA, every string evaluated exactly; surrogate: offspring prescreened by "
+                    "Kriging, only the best evaluated exactly (default: [optimizer] strategy, else pipeline)");
+    sub->add_flag("--polish", o->polish_on, "run the local polish (pipeline: minimax or BOBYQA by objective; ga/surrogate: NLopt "
+                                            "from the GA champion; default: [optimizer] polish, else on)");
     sub->add_flag("--no-polish", o->polish_off, "skip the polish");
     sub->add_option("--seed", o->seed, "random seed of the GA (default: [optimizer] seed, else 1)");
     sub->add_option("--threads", o->threads, "threads for exact evaluations of a population (0 = all cores); results do not depend on it");
