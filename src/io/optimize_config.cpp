@@ -35,6 +35,8 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
                                                      [](long long v) { return v >= 0 && v <= 1000; }, "0 <= starts <= 1000"));
     p.start_separation = r.number_or("start_separation", p.start_separation, [](double v) { return v >= 0 && v <= 3; },
                                      "0 <= start_separation <= 3 (scaled units)");
+    p.polish_starts = static_cast<std::size_t>(r.integer_or("polish_starts", static_cast<long long>(p.polish_starts),
+                                                            [](long long v) { return v >= 1 && v <= 100; }, "1 <= polish_starts <= 100"));
     p.polish_fraction = r.number_or("polish_fraction", p.polish_fraction, [](double v) { return v >= 0 && v <= 0.9; },
                                     "0 <= polish_fraction <= 0.9");
     const std::string k = r.string_or("polish_method", "automatic", {"automatic", "minimax", "bobyqa", "none"});

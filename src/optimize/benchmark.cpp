@@ -191,8 +191,8 @@ BreakEven break_even(std::span<const BenchRun> surrogate, std::span<const BenchR
 namespace {
 const std::vector<std::string> kPagmoMethods = {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso"};
 // The default pipeline and its variants (pipeline.hpp); each differs from "pipeline" in one setting.
-const std::vector<std::string> kPipelineMethods = {"pipeline", "pipeline-bobyqa", "pipeline-nopolish", "pipeline-noga",
-                                                   "cmaes-ipop"};
+const std::vector<std::string> kPipelineMethods = {"pipeline",      "pipeline-bobyqa", "pipeline-nopolish",
+                                                   "pipeline-ga",   "pipeline-1polish", "cmaes-ipop"};
 }
 
 std::vector<std::string> benchmark_methods() {
@@ -359,7 +359,8 @@ PipelineOptions pipeline_variant(const std::string& method, const BenchSettings&
     p.threads = settings.threads;
     if (method == "pipeline-bobyqa") p.polish = PolishKind::bobyqa;
     if (method == "pipeline-nopolish") p.polish = PolishKind::none, p.polish_fraction = 0.0;
-    if (method == "pipeline-noga") p.ga_fraction = 0.0;
+    if (method == "pipeline-ga") p.ga_fraction = 0.25;  // a surrogate-GA screening phase first
+    if (method == "pipeline-1polish") p.polish_starts = 1;
     if (method == "cmaes-ipop") p.ga_fraction = 0.0, p.polish = PolishKind::none, p.polish_fraction = 0.0;
     return p;
 }
@@ -418,8 +419,9 @@ BenchRun run_method(const Problem& problem, const std::string& method, std::uint
         // The peer with the pipeline's polish (same kind, same share of the budget as the pipeline's).
         const PipelineOptions p = pipeline_variant("pipeline", settings, seed, budget);
         const std::size_t reserve = static_cast<std::size_t>(std::round(p.polish_fraction * double(budget)));
+        recorder.keep_points();  // the polish of several distinct designs picks them from the run
         run_pagmo(recorder, "pagmo-cmaes", seed, budget - reserve);
-        if (recorder.evaluations() < budget) (void)polish_best(recorder, p, budget - recorder.evaluations());
+        if (recorder.evaluations() < budget) (void)polish_designs(recorder, p, budget - recorder.evaluations());
 #endif
     } else if (method == "random-search") {
         Rng rng(seed);

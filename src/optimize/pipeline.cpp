@@ -26,11 +26,26 @@ bool ga_phase(const PipelineOptions& o, std::size_t ga_budget, SurrogateGaOption
     return s.ga.n_iter >= 1;
 }
 
+bool near_any(const std::vector<double>& x, const std::vector<std::vector<double>>& set, const Bounds& b, double separation) {
+    for (const auto& c : set) {
+        double s2 = 0.0;
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const double t = (x[k] - c[k]) / (b.upper[k] - b.lower[k]);
+            s2 += t * t;
+        }
+        if (std::sqrt(s2) < separation) return true;
+    }
+    return false;
+}
+
+std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const std::vector<double>& start,
+                        std::size_t budget, PipelineResult* res);
 }  // namespace
 
-std::size_t polish_best(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, PipelineResult* res) {
-    if (budget < 2 || !rec.has_best()) return 0;
-    const std::vector<double> start = rec.best_x();
+namespace {
+std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const std::vector<double>& start,
+                        std::size_t budget, PipelineResult* res) {
+    if (budget < 2) return 0;
     PolishKind kind = o.polish;
     if (kind == PolishKind::automatic) kind = rec.problem().has_curve() ? PolishKind::minimax : PolishKind::bobyqa;
     if (kind == PolishKind::minimax && !rec.problem().has_curve())
@@ -53,6 +68,27 @@ std::size_t polish_best(EvaluationRecorder& rec, const PipelineOptions& o, std::
     }
     return p.evaluations;
 }
+}  // namespace
+
+std::size_t polish_designs(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, std::size_t first_point,
+                           PipelineResult* res) {
+    if (!rec.has_best()) return 0;
+    const std::size_t end = rec.evaluations() + budget;
+    const std::vector<double> best = rec.best_x();
+    std::size_t n = polish_from(rec, o, best, budget, res);
+    if (o.polish_starts < 2 || first_point > rec.points().size()) return n;
+    // Other basins: the next best distinct designs evaluated before the polish, each polished in turn.
+    const auto from = rec.points().begin() + static_cast<std::ptrdiff_t>(first_point);
+    const std::vector<std::vector<double>> pts(from, rec.points().end());
+    const std::vector<double> vals(rec.point_values().begin() + static_cast<std::ptrdiff_t>(first_point), rec.point_values().end());
+    std::vector<std::vector<double>> starts{best};
+    for (const auto& x : distinct_best(pts, vals, rec.problem().bounds(), 4 * o.polish_starts, o.start_separation))
+        if (starts.size() < o.polish_starts && !near_any(x, starts, rec.problem().bounds(), o.start_separation))
+            starts.push_back(x);
+    for (std::size_t i = 1; i < starts.size() && rec.evaluations() + 2 <= end; ++i)
+        n += polish_from(rec, o, starts[i], end - rec.evaluations(), res);
+    return n;
+}
 
 std::string to_string(PolishKind k) {
     switch (k) {
@@ -71,6 +107,7 @@ void PipelineOptions::validate(std::size_t dimension) const {
     require(polish_fraction >= 0.0 && polish_fraction <= 0.9, w, "polish_fraction", polish_fraction, "0 <= polish_fraction <= 0.9");
     require(ga_fraction + polish_fraction < 1.0, w, "ga_fraction + polish_fraction", ga_fraction + polish_fraction, "< 1");
     require(start_separation >= 0.0, w, "start_separation", start_separation, "start_separation >= 0");
+    require(polish_starts >= 1, w, "polish_starts", polish_starts, "polish_starts >= 1");
     cmaes.validate(dimension);
     minimax.validate();
     bobyqa.validate();
@@ -84,16 +121,7 @@ std::vector<std::vector<double>> distinct_best(const std::vector<std::vector<dou
     std::vector<std::vector<double>> chosen;
     for (std::size_t i : idx) {
         if (chosen.size() == count || !std::isfinite(values[i])) break;
-        bool far = true;
-        for (const auto& c : chosen) {
-            double s2 = 0.0;
-            for (std::size_t k = 0; k < c.size(); ++k) {
-                const double t = (points[i][k] - c[k]) / (b.upper[k] - b.lower[k]);
-                s2 += t * t;
-            }
-            far = far && std::sqrt(s2) >= separation;
-        }
-        if (far) chosen.push_back(points[i]);
+        if (!near_any(points[i], chosen, b, separation)) chosen.push_back(points[i]);
     }
     return chosen;
 }
@@ -145,9 +173,11 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
     while (rec.evaluations() < end) {
         if (rec.best_value() < polished_at) {
             polished_at = rec.best_value();
-            const std::size_t n = polish_best(rec, o, end - rec.evaluations(), &res);
+            const std::size_t n = round == 0 ? polish_designs(rec, o, end - rec.evaluations(), first_point, &res)
+                                             : polish_from(rec, o, rec.best_x(), end - rec.evaluations(), &res);
             res.polish_evaluations += n;
             if (n == 0) break;
+            polished_at = rec.best_value();
         }
         const std::size_t left = end - rec.evaluations();
         if (left < kMinRestartBudget) break;

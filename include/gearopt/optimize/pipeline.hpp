@@ -31,6 +31,8 @@ struct PipelineOptions {
     double start_separation = 0.1;     ///< minimum scaled Euclidean distance between two starts
     double polish_fraction = 0.15;     ///< share reserved for the polish, [0, 0.9]
     PolishKind polish = PolishKind::automatic;
+    std::size_t polish_starts = 3;     ///< designs polished after phase 2: the best, then the next best
+                                       ///< distinct ones (start_separation apart), each to convergence
     SurrogateGaOptions surrogate;      ///< n_iter set from the budget; seed and threads from here
     CmaesOptions cmaes;                ///< max_evaluations, starts, seed and threads set here
     MinimaxPolishOptions minimax;      ///< max_evaluations set from the budget
@@ -58,10 +60,12 @@ struct PipelineResult {
 [[nodiscard]] PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options);
 
 /// Phase 3 alone: polishes the recorder's best point with options.polish (automatic: minimax if the
-/// problem has a curve, else BOBYQA), at most `budget` exact evaluations; returns the polish's evaluations
-/// (0 if nothing was polished). `result` (optional) receives the polish used and its stop reason.
-std::size_t polish_best(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
-                        PipelineResult* result = nullptr);
+/// problem has a curve, else BOBYQA), then, if options.polish_starts > 1, the next best distinct designs
+/// among the points the recorder kept (keep_points) from index first_point on, each with what is left of
+/// `budget` exact evaluations; returns the polish evaluations (0 if nothing was polished). `result`
+/// (optional) receives the polish used and its last stop reason.
+std::size_t polish_designs(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
+                           std::size_t first_point = 0, PipelineResult* result = nullptr);
 
 /// The best designs of `values`/`points` (problem units), best first, each at scaled Euclidean
 /// distance >= separation from those already chosen; at most `count`.
