@@ -120,9 +120,10 @@ int run_optimize(const OptimizeOptions& o) {
         ga = pr.ga;
         best_x = pr.best_x, best = pr.best_value;
         polish_name = pr.polish_used, polish_evaluations = pr.polish_evaluations, pol.stop_reason = pr.polish_stop_reason;
-        std::fprintf(stderr, "pipeline: surrogate GA %zu evals (best %.6f um), CMA-ES %zu runs (best %.6f um), %s polish %zu evals (%s)\n",
-                     pr.ga_evaluations, pr.ga_best, pr.cmaes_runs, pr.global_best, pr.polish_used.c_str(),
-                     pr.polish_evaluations, pr.polish_stop_reason.c_str());
+        if (pr.ga_evaluations > 0) std::fprintf(stderr, "pipeline: surrogate GA %zu evals (best %.6f um)\n", pr.ga_evaluations, pr.ga_best);
+        std::fprintf(stderr, "pipeline: CMA-ES %zu runs, %zu evals (best %.6f um), %s polish %zu evals (%s)\n", pr.cmaes_runs,
+                     pr.global_evaluations, pr.global_best, pr.polish_used.c_str(), pr.polish_evaluations,
+                     pr.polish_stop_reason.c_str());
     } else {
         ga = s.strategy == io::Strategy::ga ? opt::run_ga(recorder, s.ga) : opt::run_surrogate_ga(recorder, s.surrogate);
         if (ga.status != opt::RunStatus::completed || ga.best_x.empty())
@@ -203,12 +204,13 @@ int run_optimize(const OptimizeOptions& o) {
                    {"evaluations", static_cast<long long>(polish_evaluations)},
                    {"improvement_um", polished ? std::max(0.0, before_polish - best) : 0.0},
                    {"stop_reason", polished ? pol.stop_reason : "not used"}};
-    j["ga"] = {{"best_um", ga.best_value}, {"evaluations", static_cast<long long>(ga.evaluations)},
-               {"generations", static_cast<long long>(ga.history.size())}};
+    if (!ga.history.empty())
+        j["ga"] = {{"best_um", ga.best_value}, {"evaluations", static_cast<long long>(ga.evaluations)},
+                   {"generations", static_cast<long long>(ga.history.size())}};
     if (pipeline)
         j["pipeline"] = {{"budget", static_cast<long long>(s.pipeline.budget)},
                          {"ga_evaluations", static_cast<long long>(pr.ga_evaluations)},
-                         {"ga_best_um", pr.ga_best},
+                         {"ga_best_um", pr.ga_evaluations ? nlohmann::json(pr.ga_best) : nlohmann::json(nullptr)},
                          {"cmaes_runs", static_cast<long long>(pr.cmaes_runs)},
                          {"global_evaluations", static_cast<long long>(pr.global_evaluations)},
                          {"global_best_um", pr.global_best},
