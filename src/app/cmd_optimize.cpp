@@ -103,8 +103,7 @@ int run_optimize(const OptimizeOptions& o) {
     s.surrogate.ga = s.ga;
     s.pipeline.surrogate.ga.on_generation = s.ga.on_generation;
     const bool pipeline = s.strategy == io::Strategy::pipeline;
-    std::cerr << "gearopt optimize: " << (pipeline ? std::string(s.pipeline.ga_fraction > 0 ? "pipeline (surrogate GA, CMA-ES, polish)" : "pipeline (CMA-ES, polish)")
-                       : io::to_string(s.strategy) + " GA")
+    std::cerr << "gearopt optimize: " << (pipeline ? std::string("pipeline") : io::to_string(s.strategy) + " GA")
               << ", objective " << objective_name << ", baseline p-p " << base_sum.peak_to_peak_um << " um\n";
     opt::EvaluationRecorder recorder(target);
     opt::PipelineResult pr;

@@ -30,7 +30,8 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
     opt::PipelineOptions& p = s.pipeline;
     p.budget = static_cast<std::size_t>(r.integer_or("budget", static_cast<long long>(p.budget),
                                                      [](long long v) { return v >= 10 && v <= 10000000; }, "10 <= budget <= 1e7"));
-    p.ga_fraction = r.number_or("ga_fraction", p.ga_fraction, [](double v) { return v >= 0 && v <= 0.9; }, "0 <= ga_fraction <= 0.9");
+    p.ga_fraction = r.number_or("ga_fraction", p.ga_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
+                                "ga_fraction = -1 (automatic) or 0 <= ga_fraction <= 0.9");
     p.starts = static_cast<std::size_t>(r.integer_or("starts", static_cast<long long>(p.starts),
                                                      [](long long v) { return v >= 0 && v <= 1000; }, "0 <= starts <= 1000"));
     p.start_separation = r.number_or("start_separation", p.start_separation, [](double v) { return v >= 0 && v <= 3; },

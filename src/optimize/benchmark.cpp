@@ -192,7 +192,7 @@ namespace {
 const std::vector<std::string> kPagmoMethods = {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso"};
 // The default pipeline and its variants (pipeline.hpp); each differs from "pipeline" in one setting.
 const std::vector<std::string> kPipelineMethods = {"pipeline",      "pipeline-bobyqa", "pipeline-nopolish",
-                                                   "pipeline-ga",   "pipeline-1polish", "cmaes-ipop"};
+                                                   "pipeline-ga",   "pipeline-noga",    "pipeline-1polish", "cmaes-ipop"};
 }
 
 std::vector<std::string> benchmark_methods() {
@@ -360,6 +360,7 @@ PipelineOptions pipeline_variant(const std::string& method, const BenchSettings&
     if (method == "pipeline-bobyqa") p.polish = PolishKind::bobyqa;
     if (method == "pipeline-nopolish") p.polish = PolishKind::none, p.polish_fraction = 0.0;
     if (method == "pipeline-ga") p.ga_fraction = 0.25;  // a surrogate-GA screening phase first
+    if (method == "pipeline-noga") p.ga_fraction = 0.0;
     if (method == "pipeline-1polish") p.polish_starts = 1;
     if (method == "cmaes-ipop") p.ga_fraction = 0.0, p.polish = PolishKind::none, p.polish_fraction = 0.0;
     return p;

@@ -103,9 +103,10 @@ std::string to_string(PolishKind k) {
 void PipelineOptions::validate(std::size_t dimension) const {
     const std::string w = "PipelineOptions";
     require(budget >= 10, w, "budget", budget, "budget >= 10");
-    require(ga_fraction >= 0.0 && ga_fraction <= 0.9, w, "ga_fraction", ga_fraction, "0 <= ga_fraction <= 0.9");
+    require(ga_fraction == -1.0 || (ga_fraction >= 0.0 && ga_fraction <= 0.9), w, "ga_fraction", ga_fraction,
+            "ga_fraction = -1 (automatic) or 0 <= ga_fraction <= 0.9");
     require(polish_fraction >= 0.0 && polish_fraction <= 0.9, w, "polish_fraction", polish_fraction, "0 <= polish_fraction <= 0.9");
-    require(ga_fraction + polish_fraction < 1.0, w, "ga_fraction + polish_fraction", ga_fraction + polish_fraction, "< 1");
+    require(std::max(ga_fraction, 0.25) + polish_fraction < 1.0, w, "ga_fraction + polish_fraction", ga_fraction + polish_fraction, "< 1");
     require(start_separation >= 0.0, w, "start_separation", start_separation, "start_separation >= 0");
     require(polish_starts >= 1, w, "polish_starts", polish_starts, "polish_starts >= 1");
     cmaes.validate(dimension);
@@ -144,7 +145,8 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
 
     // 1. Surrogate GA screening.
     SurrogateGaOptions s;
-    if (o.ga_fraction > 0.0 && ga_phase(o, static_cast<std::size_t>(std::round(o.ga_fraction * double(o.budget))), s))
+    const double ga_fraction = o.ga_fraction >= 0.0 ? o.ga_fraction : problem.has_curve() ? 0.0 : 0.25;
+    if (ga_fraction > 0.0 && ga_phase(o, static_cast<std::size_t>(std::round(ga_fraction * double(o.budget))), s))
         res.ga = run_surrogate_ga(rec, s);
     res.ga_evaluations = used();
     res.ga_best = rec.best_value();

@@ -26,7 +26,10 @@ enum class PolishKind { automatic, minimax, bobyqa, none };  ///< automatic: min
 
 struct PipelineOptions {
     std::size_t budget = 1000;         ///< exact evaluations in all
-    double ga_fraction = 0.0;          ///< share of the surrogate GA (0 = no GA phase, the measured best), [0, 0.9]
+    /// Share of the surrogate GA phase, [0, 0.9] (0 = none), or -1 = automatic: none if the problem has a
+    /// curve (peak-to-peak, minimax polish), 0.25 otherwise — the better of the two on the tuning seeds
+    /// of case D (no GA) and case E (GA) at 1000 evaluations.
+    double ga_fraction = -1.0;
     std::size_t starts = 3;            ///< GA designs used as CMA-ES starts (0 = random starts only)
     double start_separation = 0.1;     ///< minimum scaled Euclidean distance between two starts
     double polish_fraction = 0.15;     ///< share reserved for the polish, [0, 0.9]
