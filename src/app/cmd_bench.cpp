@@ -32,6 +32,8 @@ namespace {
 struct BenchOptions {
     std::string config;
     std::optional<long long> seeds, budget;
+    long long first_seed = 1;
+    std::optional<double> best_known;
     std::optional<std::string> methods, out;
     bool quick = false;
     double extra_cost_ms = 0.0;
@@ -90,6 +92,10 @@ int run_bench(const BenchOptions& o) {
     const long long seeds = o.seeds.value_or(o.quick ? 3 : 15);
     const long long budget = o.budget.value_or(o.quick ? 1000 : 5000);
     require(seeds >= 1 && seeds <= 1000, "--seeds", "N", seeds, "the rule: 1 <= N <= 1000");
+    if (o.best_known)
+        require(std::isfinite(*o.best_known) && *o.best_known > 0.0, "--best-known", "X", *o.best_known, "the rule: X > 0");
+    require(o.first_seed >= 0 && o.first_seed <= 1000000000, "--first-seed", "N", o.first_seed,
+            "the rule: 0 <= N <= 1e9");
     require(budget >= 100 && budget <= 1000000, "--budget", "N", budget, "the rule: 100 <= N <= 1000000");
     require(std::isfinite(o.extra_cost_ms) && o.extra_cost_ms >= 0.0 && o.extra_cost_ms <= 10000.0, "--extra-cost-ms",
             "X", o.extra_cost_ms, "the rule: 0 <= X <= 10000");
@@ -118,6 +124,7 @@ int run_bench(const BenchOptions& o) {
     bs.surrogate = s.surrogate;
     bs.surrogate.ga = s.ga;
     bs.polish = s.polish_options;
+    bs.pipeline = s.pipeline;
     bs.threads = static_cast<unsigned>(o.threads);
 
     const double eval_s = measure_eval_seconds(problem);
@@ -126,7 +133,7 @@ int run_bench(const BenchOptions& o) {
 
     std::map<std::string, std::vector<opt::BenchRun>> runs;
     for (const auto& m : methods) {
-        for (long long seed = 1; seed <= seeds; ++seed) {
+        for (long long seed = o.first_seed; seed < o.first_seed + seeds; ++seed) {
             opt::BenchRun r = opt::run_method(problem, m, static_cast<std::uint64_t>(seed), static_cast<std::size_t>(budget), bs);
             std::fprintf(stderr, "  %-20s seed %3lld: best %9.5f um  %5zu exact evals  %7.2f s\n", m.c_str(), seed,
                          r.best_value, r.trace.size(), r.trace.empty() ? 0.0 : r.trace.back().seconds);
@@ -150,7 +157,11 @@ int run_bench(const BenchOptions& o) {
     std::cerr << "gearopt bench: refining the best-known value (BOBYQA, 3000 evaluations, from the best point of "
               << best_run->method << " seed " << best_run->seed << ")...\n";
     const opt::PolishResult refined = opt::polish(base, best_run->best_x, refine);
-    const double best_known = std::min(best_over_runs, refined.best_value);
+    const double found = std::min(best_over_runs, refined.best_value);
+    // A given best-known makes tables of separate runs comparable; a run that beats it says so.
+    const double best_known = o.best_known ? std::min(*o.best_known, found) : found;
+    if (o.best_known && found < *o.best_known)
+        std::fprintf(stderr, "gearopt bench: this run found %.9g um, below --best-known %.9g: using it\n", found, *o.best_known);
     require(best_known > 0.0, "gearopt bench", "best_known", best_known, "the rule: a positive objective (relative errors)");
 
     // Break-even of surrogate-ga against paper-ga.
@@ -167,10 +178,14 @@ int run_bench(const BenchOptions& o) {
                           std::to_string(refined.evaluations) + " exact evaluations from that point (initial step 0.02, " +
                           refined.stop_reason + ")";
     j["best_known_before_refinement"] = best_over_runs;
+    j["best_known_found_here"] = found;
+    if (o.best_known) j["best_known_how"] = "given by --best-known (" + io::num(*o.best_known, 10) + " um); found here: " + io::num(found, 10) + " um";
+    j["best_known_x"] = refined.best_value < best_over_runs ? refined.best_x : best_run->best_x;
     j["error_definition"] = "relative error = (best-so-far exact objective - best_known) / best_known (a fraction, not %)";
     j["config"] = o.config;
     j["objective"] = opt::to_string(s.objective);
     j["seeds"] = seeds;
+    j["first_seed"] = o.first_seed;
     j["budget"] = budget;
     j["extra_cost_ms"] = o.extra_cost_ms;
     j["eval_ms"] = 1e3 * eval_s;
@@ -260,6 +275,9 @@ int run_bench(const BenchOptions& o) {
             mj["data_profile"] = dp;
         }
         mj["median_final_value_um"] = finals[finals.size() / 2];
+        mj["runs"] = nlohmann::json::array();  // each run's best design: reproducible best-known points
+        for (const auto& r : rs)
+            mj["runs"].push_back({{"seed", static_cast<long long>(r.seed)}, {"best_um", r.best_value}, {"best_x", r.best_x}});
         mj["median_run_seconds"] = secs[secs.size() / 2];
         summary.add(row);
         j["methods"].push_back(mj);
@@ -398,9 +416,14 @@ Command register_bench(CLI::App& app) {
     for (const auto& m : opt::benchmark_methods()) names += (names.empty() ? "" : ", ") + m;
     auto* sub = app.add_subcommand("bench", "Benchmark the optimizers: error against exact evaluations and wall time");
     sub->add_option("config", o->config, "case file (TOML); its [optimizer], [surrogate], [polish] settings are used")->required();
-    sub->add_option("--seeds", o->seeds, "seeds per method, 1..N (default 15; --quick: 3)");
+    sub->add_option("--seeds", o->seeds, "seeds per method (default 15; --quick: 3)");
+    sub->add_option("--first-seed", o->first_seed,
+                    "first seed: seeds N0 .. N0 + seeds - 1 (default 1; tune on 1-15, confirm on e.g. 101-115)");
     sub->add_option("--budget", o->budget, "exact evaluations per run (default 5000; --quick: 1000)");
     sub->add_option("--methods", o->methods, "comma-separated subset of: " + names + " (default: all)");
+    sub->add_option("--best-known", o->best_known,
+                    "reference value [objective units] for the relative errors (default: the best of this run, refined); "
+                    "a lower value found here replaces it");
     sub->add_flag("--quick", o->quick, "CI-sized run: 3 seeds, budget 1000, all methods");
     sub->add_option("--extra-cost-ms", o->extra_cost_ms,
                     "sleep X ms in every exact evaluation: simulates an expensive external FE code (default 0)");

@@ -88,4 +88,24 @@ std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) con
     return v;
 }
 
+std::optional<CurveEvaluation> GearReliefProblem::evaluate_curve(std::span<const double> x) const {
+    if (!has_curve()) return Problem::evaluate_curve(x);
+    const contact::SteEvaluation e = model_->evaluate(design(x), torque_);
+    if (!e.ok() || !e.extrema_located) return std::nullopt;
+    CurveEvaluation c;
+    c.value = e.peak_to_peak_um();
+    if (!std::isfinite(c.value)) return std::nullopt;
+    // The samples (group 0, at fixed positions), then every located curve point (group 1 + its kind, at
+    // its L0): all local extremes of the continuous curve, not only the global ones, so a minimax step
+    // that lowers one maximum sees the others rise (the exchange of extreme positions).
+    auto add = [&c](double ste_mm, int group, double position) {
+        c.curve.push_back(1e3 * ste_mm);
+        c.group.push_back(group);
+        c.position.push_back(position);
+    };
+    for (Eigen::Index i = 0; i < e.ste_mm.size(); ++i) add(e.ste_mm[i], 0, static_cast<double>(i));
+    for (const contact::CurvePoint& p : e.curve_points) add(p.ste_mm, 1 + static_cast<int>(p.kind), p.L0);
+    return c;
+}
+
 }  // namespace gearopt::opt
