@@ -60,7 +60,7 @@ ToothPairStiffness tooth_pair_stiffness(const MeshModel& model, double T) {
     const double c0 = ds / W - 1.0 / (b * 1e3 * s.c_prime_without_body);  // [mm/N]
     s.body_compliance_um_mm_per_N = 1e3 * c0 * b;
     s.body_share = c0 * W / ds;
-    const SteEvaluation e = model.evaluate(no_relief(g), T, EvaluateOptions{false});
+    const SteEvaluation e = model.evaluate(no_relief(g), T, EvaluateOptions{.locate_extrema = false, .event_tolerance_mm = std::nullopt});
     if (!e.ok()) throw NumericalError("tooth-pair stiffness: the load sharing over the cycle did not converge");
     double with = 0, without = 0;
     for (int i = 0; i < e.ste_mm.size(); ++i) {

@@ -1,5 +1,6 @@
 // CMA-ES with multi-start and IPOP restarts on the unit-scaled box (see cmaes.hpp).
 #include "gearopt/optimize/cmaes.hpp"
+#include <gearopt/common/units.hpp>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -14,7 +15,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Projection onto [0, 1]: a sample beyond a bound lands on it, so designs on the box faces (e.g. a
 // relief magnitude of exactly 0, where the optimum of case D sits) are reached with positive

@@ -1,5 +1,6 @@
 // Trust-region sequential linear programming on the epigraph form of a peak-to-peak (see minimax.hpp).
 #include "gearopt/optimize/minimax.hpp"
+#include <gearopt/common/units.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The linear model of one iteration: entries r_k + g_k . p, k < m; z = (p_1..p_d, u, l).
 struct LinearModel {

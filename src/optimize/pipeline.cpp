@@ -1,5 +1,6 @@
 // The default optimizer: surrogate GA screening, CMA-ES multi-start, structure-aware polish (see pipeline.hpp).
 #include "gearopt/optimize/pipeline.hpp"
+#include <gearopt/common/units.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,6 @@
 namespace gearopt::opt {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kMinRestartBudget = 50;  // below this, leftover budget is not worth a CMA-ES run
 
 // The GA phase fits the budget only if it can evaluate an initial population and one generation.
