@@ -56,7 +56,7 @@ pick geo_c 'contact ratio|path A[BCDE]'
 
 section "Results table: case A (the unmodified pair)"
 run ste_a "$bin" ste configs/paper_case_a.toml --out "$W/ste_a"
-pick ste_a 'peak-to-peak|^  mean  |mean mesh stiffness|omega_n'
+pick ste_a 'peak-to-peak|^  mean  |mean mesh stiffness (k0|per)|omega_n'
 
 section "Validity limits: the largest torque of the paper pair (delta <= 0.25 m)"
 printf '$ gearopt ste configs/paper_case_a.toml --torque-Nmm 1.1e7   (expected: exit 2 naming the limit)\n'
