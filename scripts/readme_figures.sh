@@ -32,7 +32,10 @@ W=$(mktemp -d "${TMPDIR:-/tmp}/readme-figures.XXXXXX")
 trap 'rm -rf "$W"' EXIT
 export GEAROPT_CACHE_DIR=${GEAROPT_CACHE_DIR:-$W/cache}
 
-section() { printf '\n=== %s\n' "$*"; }
+# Each section ends with its wall time (the machine is shared: noisy).
+t0=$SECONDS; open=0
+took() { if ((open)); then printf '    (section wall time %d s)\n' $((SECONDS - t0)); fi; t0=$SECONDS; open=1; }
+section() { took; printf '\n=== %s\n' "$*"; }
 # run NAME CMD...: prints the command (gearopt for the binary, OUT/ for the temporary folder) and runs it,
 # stdout and stderr into OUT/NAME.log; a failing command stops the script with its log.
 run() {
@@ -45,7 +48,7 @@ run() {
 }
 # pick NAME REGEX: the lines of OUT/NAME.log that match (extended regex), indented.
 pick() { grep -E -- "$2" "$W/$1.log" | sed "s|$W/|OUT/|g; s/^/    /" || true; }
-slow() { if ((quick)); then printf '\n=== [slow, skipped with --quick] %s\n' "$*"; return 1; fi; section "[slow] $*"; }
+slow() { if ((quick)); then took; open=0; printf '\n=== [slow, skipped with --quick] %s\n' "$*"; return 1; fi; section "[slow] $*"; }
 py() { python3 - "$W" "$@"; }
 
 section "Model notes: geometry of the paper's pair and of FZG C"
@@ -189,6 +192,7 @@ if slow "Kriging cross-check"; then
 fi
 
 section "Not re-measured by this script"
+open=0
 cat <<'EOF'
     the optimizer-benchmark tables and notes of README's Performance section (gearopt bench; their
     commands are quoted there); the STE jump on the tip edge (1.3 um, 0.5 um with a 5 mm edge radius) and
