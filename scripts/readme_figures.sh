@@ -195,6 +195,9 @@ section "Not re-measured by this script"
 open=0
 cat <<'EOF'
     the optimizer-benchmark tables and notes of README's Performance section (gearopt bench; their
-    commands are quoted there); the STE jump on the tip edge (1.3 um, 0.5 um with a 5 mm edge radius) and
-    the 60-random-relief check of the curve's peak-to-peak (tests of the contact stage).
+    commands are quoted there, and so is the case D default run they quote); the STE jump on the tip edge
+    (1.3 um, 0.5 um with a 5 mm edge radius) and the 60-random-relief check of the curve's peak-to-peak
+    (tests of the contact stage); the historical figures the README marks as earlier (the mean-infill
+    experiment on seeds 11-20, the sampled optimum before the extremes were located, the earlier
+    16-sample robust runs); the CI time of the first 60 fuzz cases (.ci/run).
 EOF
