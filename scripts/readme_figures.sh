@@ -5,7 +5,7 @@
 #
 # Usage (from anywhere; it works in the repository root): scripts/readme_figures.sh [--quick]
 #   --quick  skips the slow sections (marked [slow]: the 10-seed GA runs, the 16-sample robust variant,
-#            the fuzz run, bench_evaluator, the Kriging cross-check), a few minutes instead of about 10-15 (2-core machine).
+#            the fuzz run, bench_evaluator, the Kriging cross-check), about 1 min instead of about 10-15 (2-core machine).
 # Needs build/release/gearopt (and, for the slow sections, build/release/bench_evaluator and
 # build/release/bench_kriging_data; for the relief-units check build/release/gearopt_tests).
 # Everything is written into a temporary folder that is removed at the end; the FE compliance cache is
