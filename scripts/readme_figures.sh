@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Re-measures the figures quoted in README.md (all of them except the optimizer-benchmark tables and
 # notes of its Performance section, which come from `gearopt bench`; see the README there) and prints
-# each one under the command that produced it, in the README's order, so the two are easy to compare.
+# each one under the command that produced it, one section per README paragraph or table (the slow ones
+# last), so the two are easy to compare.
 #
 # Usage (from anywhere; it works in the repository root): scripts/readme_figures.sh [--quick]
 #   --quick  skips the slow sections (marked [slow]: the 10-seed GA runs, the 16-sample robust variant,
