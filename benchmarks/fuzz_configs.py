@@ -235,8 +235,9 @@ def relief_file(rng, geometry, folder):
             return v
         body = ",".join(f'"{g}": {{' + ",".join(f'"{k}": {js(v)}' for k, v in values[g].items()) + "}"
                         for g in ("pinion", "gear"))
+        # The base pair's geometry, as gearopt optimize records it: readers refuse a result of another pair.
         with open(path, "w", encoding="utf-8") as f:
-            f.write(f'{{"relief": {{"type": "{shape}", {body}}}}}\n')
+            f.write(f'{{"geometry": {json.dumps(geometry)}, "relief": {{"type": "{shape}", {body}}}}}\n')
     notes.append("relief file " + os.path.basename(path))
     return path, notes
 
