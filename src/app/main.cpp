@@ -6,6 +6,7 @@
 //   std::logic_error / InternalError, or any other unexpected exception: a bug, reported as such).
 // SIGINT, SIGTERM and SIGHUP remove the run's staging folder and end the process by the signal itself
 // (interrupt.hpp), which a shell reports as 128 + the signal number.
+#include "blas_threads.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
 
@@ -48,6 +49,7 @@ int run_parsed(const gearopt::app::CommandList& commands) {
 
 int main(int argc, char** argv) {
     gearopt::app::install_interrupt_cleanup();
+    gearopt::app::use_single_threaded_blas();
     CLI::App app{"gearopt " GEAROPT_VERSION
                  " - tip and root relief of spur gears for minimum static transmission error"};
     app.require_subcommand(1);

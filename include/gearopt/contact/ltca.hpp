@@ -20,6 +20,7 @@
 // of action, positive when the pinion lags. Units: mm, N internally; µm where names say so.
 #pragma once
 
+#include <gearopt/contact/curve_locator.hpp>
 #include <gearopt/contact/hertz.hpp>
 #include <gearopt/contact/load_sharing.hpp>
 #include <gearopt/fem/flank_compliance.hpp>
@@ -91,16 +92,6 @@ struct PositionResult {
 /// contact at A is still the gear's tip corner, one at E still on the path; right: on the path at A, the
 /// pinion's tip corner at E.
 enum class Limit { left, right };
-
-/// Why a point of the STE curve beyond the N samples was evaluated.
-enum class CurvePointKind {
-    profile_end,     ///< one-sided limit where a loaded contact passes onto a tip corner (the STE may jump)
-    relief_start,    ///< a contact on the path at a relief start (a kink if linear, a curvature jump if parabolic)
-    contact_change,  ///< a contact starts or stops carrying load (a kink): the two ends of its bracket
-    extremum,        ///< a smooth maximum or minimum between samples (refined by parabolic interpolation or
-                     ///< exposed by a probe beside a breakpoint), or a contact change such a point revealed
-};
-const char* to_string(CurvePointKind k);
 
 /// An exact evaluation of the STE curve Δ(L0) at a position located between the samples. At a profile
 /// end the left limit comes before the right one in SteEvaluation::curve_points.
@@ -216,7 +207,10 @@ struct MeshModelBuild {
     bool compliance_cached = false;  ///< both loaded from the cache
 };
 
-/// Computes (or loads) both gears' compliance — one thread each — and precomputes the mesh model.
+/// Computes (or loads) both gears' compliance — one thread each — and precomputes the mesh model. Each
+/// thread factorizes one gear's FE model and expects a single-threaded BLAS inside it: a multithreaded
+/// BLAS (OpenBLAS pthread) would oversubscribe the cores. The library changes no process-wide setting;
+/// the application sets the BLAS thread count once at start-up (gearopt: app/blas_threads.hpp).
 MeshModelBuild build_mesh_model(const PairGeometry& geometry, const EvaluatorSettings& settings);
 
 }  // namespace gearopt::contact
