@@ -1,16 +1,13 @@
-// STE post-processing: peak-to-peak, mean, harmonics (FFTW r2c), mesh stiffness series, m_e and ω_n
+// STE post-processing: peak-to-peak, mean, harmonics (common/fourier.hpp), mesh stiffness series, m_e and ω_n
 // (paper eqs. 2, 6–8, 10; conventions in ste_analysis.hpp).
 #include <gearopt/contact/ste_analysis.hpp>
 
 #include <gearopt/common/error.hpp>
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <cmath>
-#include <complex>
+#include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 namespace gearopt::contact {
 
@@ -19,46 +16,7 @@ namespace {
 constexpr double kUmPerMm = 1e3;
 constexpr int kObjectiveHarmonics = 7;  // the paper's "average of the first seven harmonics"
 
-// One r2c plan per length, created under the planner mutex and never modified afterwards: FFTW allows
-// concurrent new-array execution of one plan. FFTW_UNALIGNED because the callers' buffers come from
-// std::vector, whose alignment need not match the planning arrays'.
-class PlanCache {
-public:
-    ~PlanCache() {
-        for (auto& [n, plan] : plans_) fftw_destroy_plan(plan);
-    }
-
-    fftw_plan get(int n) {
-        const std::lock_guard lock(fftw_planner_mutex());
-        if (const auto it = plans_.find(n); it != plans_.end()) return it->second;
-        // FFTW_ESTIMATE does not touch the arrays; they are needed only to describe the layout.
-        double* in = fftw_alloc_real(std::size_t(n));
-        fftw_complex* out = fftw_alloc_complex(std::size_t(n / 2 + 1));
-        const fftw_plan plan = fftw_plan_dft_r2c_1d(n, in, out, FFTW_ESTIMATE | FFTW_UNALIGNED);
-        fftw_free(in);
-        fftw_free(out);
-        if (plan == nullptr) throw NumericalError("FFTW could not plan an r2c transform of length " + std::to_string(n));
-        plans_.emplace(n, plan);
-        return plan;
-    }
-
-private:
-    std::unordered_map<int, fftw_plan> plans_;
-};
-
-PlanCache& plan_cache() {
-    static PlanCache cache;
-    return cache;
-}
-
-int max_resolved_harmonic(Eigen::Index n) { return int((n - 1) / 2); }
-
 }  // namespace
-
-std::mutex& fftw_planner_mutex() {
-    static std::mutex m;
-    return m;
-}
 
 FourierSeries fourier_series(const Eigen::VectorXd& samples, int count) {
     const auto n = samples.size();
@@ -67,22 +25,33 @@ FourierSeries fourier_series(const Eigen::VectorXd& samples, int count) {
         throw input_error("fourier_series", "count", count,
                           "0 <= count <= (N-1)/2 = " + std::to_string(max_resolved_harmonic(n)) +
                               " (harmonics at or above N/2 are not resolved by N samples)");
-    const fftw_plan plan = plan_cache().get(int(n));
-    std::vector<double> in(samples.data(), samples.data() + n);
-    std::vector<std::complex<double>> out(std::size_t(n / 2 + 1));
-    fftw_execute_dft_r2c(plan, in.data(), reinterpret_cast<fftw_complex*>(out.data()));
-
-    FourierSeries s;
-    s.mean = out[0].real() / double(n);
-    s.harmonics.resize(std::size_t(count));
-    for (int j = 1; j <= count; ++j) {
-        const std::complex<double> x = out[std::size_t(j)];
-        s.harmonics[std::size_t(j - 1)] = {2.0 * std::abs(x) / double(n), std::atan2(-x.imag(), x.real())};
-    }
-    return s;
+    return RealDft(int(n)).series(samples.data(), count);
 }
 
+namespace {
+/// analyze_ste with the transform `dft` (of ste_mm's length), null when no series is requested.
+SteAnalysis analyze_ste_with_dft(const Eigen::VectorXd& ste_mm, double total_load, const SteRequest& request,
+                                 const RealDft* dft);
+}  // namespace
+
 SteAnalysis analyze_ste(const Eigen::VectorXd& ste_mm, double total_load, const SteRequest& request) {
+    const bool series = request.harmonics || request.harmonic_objective || request.mesh_stiffness;
+    if (!series || ste_mm.size() < 2) return analyze_ste_with_dft(ste_mm, total_load, request, nullptr);
+    const RealDft dft(int(ste_mm.size()));
+    return analyze_ste_with_dft(ste_mm, total_load, request, &dft);
+}
+
+SteAnalysis analyze_ste(const Eigen::VectorXd& ste_mm, double total_load, const SteRequest& request,
+                        const RealDft& dft) {
+    if (dft.size() != ste_mm.size())
+        throw std::logic_error("analyze_ste: a transform of length " + std::to_string(dft.size()) + " for " +
+                               std::to_string(ste_mm.size()) + " samples");
+    return analyze_ste_with_dft(ste_mm, total_load, request, &dft);
+}
+
+namespace {
+SteAnalysis analyze_ste_with_dft(const Eigen::VectorXd& ste_mm, double total_load, const SteRequest& request,
+                                 const RealDft* dft) {
     const char* where = "analyze_ste";
     const auto n = ste_mm.size();
     if (n < 2) throw input_error(where, "ste_mm.size()", n, ">= 2 samples per mesh period");
@@ -103,7 +72,7 @@ SteAnalysis analyze_ste(const Eigen::VectorXd& ste_mm, double total_load, const 
     if (request.harmonics || request.harmonic_objective) {
         const int count = std::max(request.harmonics ? request.harmonic_count : 0,
                                    request.harmonic_objective ? kObjectiveHarmonics : 0);
-        FourierSeries s = fourier_series(ste_mm, count);
+        FourierSeries s = dft->series(ste_mm.data(), count);
         for (Harmonic& h : s.harmonics) h.amplitude *= kUmPerMm;
         if (request.harmonic_objective) {
             double sum = 0;
@@ -121,11 +90,12 @@ SteAnalysis analyze_ste(const Eigen::VectorXd& ste_mm, double total_load, const 
         if (!(ste_mm.minCoeff() > 0))
             throw input_error(where, "min(ste_mm)", ste_mm.minCoeff(), "> 0 for the mesh stiffness k = W/STE");
         const Eigen::VectorXd k = total_load * ste_mm.cwiseInverse();
-        const FourierSeries s = fourier_series(k, request.harmonic_count);
+        const FourierSeries s = dft->series(k.data(), request.harmonic_count);
         a.mesh_stiffness = MeshStiffness{std::vector<double>(k.data(), k.data() + n), s.mean, s.harmonics};
     }
     return a;
 }
+}  // namespace
 
 double equivalent_mass_kg(double base_radius1_mm, double base_radius2_mm, double inertia1_kg_m2,
                           double inertia2_kg_m2) {

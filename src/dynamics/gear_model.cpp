@@ -3,6 +3,7 @@
 #include "gearopt/dynamics/gear_model.hpp"
 
 #include "gearopt/common/error.hpp"
+#include "gearopt/common/fourier.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +18,6 @@ double logistic(double z) {
 }
 }  // namespace
 
-double FourierSeries::operator()(double theta) const {
-    double k = mean;
-    for (int j = 1; j <= harmonics(); ++j) k += amplitude[j - 1] * std::cos(j * theta - phase_rad[j - 1]);
-    return k;
-}
-
 FourierSeries fourier_from_samples(const std::vector<double>& samples, int harmonics) {
     const int n = static_cast<int>(samples.size());
     require(n >= 3, "fourier_from_samples", "samples.size()", n, "n >= 3");
@@ -30,24 +25,8 @@ FourierSeries fourier_from_samples(const std::vector<double>& samples, int harmo
     if (harmonics < 0) harmonics = nmax;
     require(harmonics <= nmax, "fourier_from_samples", "harmonics", harmonics, "harmonics <= (n-1)/2 = " + std::to_string(nmax));
     for (double s : samples) require(std::isfinite(s), "fourier_from_samples", "sample", s, "finite");
-    FourierSeries f;
-    double sum = 0.0;
-    for (double s : samples) sum += s;
-    f.mean = sum / n;
-    // c_j = (1/n) Σ s_i e^{−i j θ_i};  s(θ) ≈ c_0 + Σ 2|c_j| cos(jθ + arg c_j)  ⇒  k_j = 2|c_j|, φ_j = −arg c_j.
-    for (int j = 1; j <= harmonics; ++j) {
-        double re = 0.0, im = 0.0;
-        for (int i = 0; i < n; ++i) {
-            const double th = 2.0 * std::numbers::pi * static_cast<double>((static_cast<long>(j) * i) % n) / n;
-            re += samples[i] * std::cos(th);
-            im -= samples[i] * std::sin(th);
-        }
-        re /= n;
-        im /= n;
-        f.amplitude.push_back(2.0 * std::hypot(re, im));
-        f.phase_rad.push_back(-std::atan2(im, re));
-    }
-    return f;
+    // The one transform of gearopt (common/fourier.hpp): same convention, k_j = 2|X_j|/n, φ_j = −arg X_j.
+    return RealDft(n).series(samples.data(), harmonics);
 }
 
 double backside_phase_from_tooth_space(double tooth_space_mm, double base_diameter_mm) {
@@ -124,8 +103,11 @@ GearDynamicModel::GearDynamicModel(const GearPairData& d) {
     scales_.half_backlash_m = b;
     scales_.stiffness = k;
     p_.kbar.clear();
-    for (double a : k.amplitude) p_.kbar.push_back(a / k0);  // k_j/(m_e ω_n²) = k_j/k0
-    p_.phase_rad = k.phase_rad;
+    p_.phase_rad.clear();
+    for (const Harmonic& h : k.harmonics) {
+        p_.kbar.push_back(h.amplitude / k0);  // k_j/(m_e ω_n²) = k_j/k0
+        p_.phase_rad.push_back(h.phase);
+    }
     p_.force = tg / (b * k0);  // T̄_g = T_g/(b m_e ω_n²)
     p_.damping_ratio = d.damping_ratio;
     p_.lambda_bar = d.smoothing_lambda_per_m * b;

@@ -161,11 +161,11 @@ nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const P
     for (const auto& d : designs) {
         const auto& sc = d.model.scales();
         nlohmann::json harm = nlohmann::json::array();
-        for (int h = 0; h < sc.stiffness.harmonics(); ++h)
+        for (std::size_t h = 0; h < sc.stiffness.harmonics.size(); ++h)
             harm.push_back({{"order", h + 1},
-                            {"amplitude_N_per_m", sc.stiffness.amplitude[h]},
+                            {"amplitude_N_per_m", sc.stiffness.harmonics[h].amplitude},
                             {"relative", d.model.parameters().kbar[h]},
-                            {"phase_rad", sc.stiffness.phase_rad[h]}});
+                            {"phase_rad", sc.stiffness.harmonics[h].phase}});
         j["designs"].push_back({{"design", d.name},
                                 {"source", d.source},
                                 {"relief", relief_json(d.relief, g)},

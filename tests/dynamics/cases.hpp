@@ -25,8 +25,10 @@ inline std::vector<double> square_wave_samples(int n = 256) {
 inline DimensionlessParameters square_wave_case(double lambda_bar = 1e4) {
     const FourierSeries f = fourier_from_samples(square_wave_samples(256), 7);
     DimensionlessParameters p;
-    for (double a : f.amplitude) p.kbar.push_back(a / f.mean);
-    p.phase_rad = f.phase_rad;
+    for (const Harmonic& h : f.harmonics) {
+        p.kbar.push_back(h.amplitude / f.mean);
+        p.phase_rad.push_back(h.phase);
+    }
     p.force = 0.3;
     p.damping_ratio = 0.01;
     p.lambda_bar = lambda_bar;

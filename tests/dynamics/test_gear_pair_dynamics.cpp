@@ -161,7 +161,7 @@ TEST_CASE("paper pair: the exact evaluator's mesh stiffness drives the model (om
     const dyn::GearDynamicModel m(io::gear_pair_data(c.geometry, c.config.pair, k, io::DynamicsSettings{}));
     CHECK(m.scales().natural_frequency_rad_s == Approx(sum.omega_n_rad_s).epsilon(1e-9));
     for (int j = 0; j < 7; ++j)
-        CHECK(m.scales().stiffness.amplitude[static_cast<std::size_t>(j)] ==
+        CHECK(m.scales().stiffness.harmonics[static_cast<std::size_t>(j)].amplitude ==
               Approx(1e3 * sum.stiffness.harmonics_n_per_mm[static_cast<std::size_t>(j)].amplitude).epsilon(1e-9));
     // Full contact under the static load: x/b = 1 + F/(b k(t)) at every sample, above 1.
     for (int i = 0; i < 15; ++i) {

@@ -19,18 +19,15 @@ namespace {
 TEST_CASE("DFT of 15 samples recovers a 7-harmonic series exactly and interpolates", "[exact]") {
     FourierSeries ref;
     ref.mean = 3.2e8;
-    for (int j = 1; j <= 7; ++j) {
-        ref.amplitude.push_back(1e7 * (8 - j));
-        ref.phase_rad.push_back(0.3 * j - 1.0);
-    }
+    for (int j = 1; j <= 7; ++j) ref.harmonics.push_back({1e7 * (8 - j), 0.3 * j - 1.0});
     std::vector<double> s;
     for (int i = 0; i < 15; ++i) s.push_back(ref(2 * kPi * i / 15));
     const FourierSeries f = fourier_from_samples(s);  // default: (15 − 1)/2 = 7 harmonics
-    REQUIRE(f.harmonics() == 7);
+    REQUIRE(f.harmonics.size() == 7);
     CHECK(f.mean == Approx(ref.mean).epsilon(1e-14));
     for (int j = 0; j < 7; ++j) {
-        CHECK(f.amplitude[j] == Approx(ref.amplitude[j]).epsilon(1e-12));
-        CHECK(std::remainder(f.phase_rad[j] - ref.phase_rad[j], 2 * kPi) == Approx(0.0).margin(1e-12));
+        CHECK(f.harmonics[j].amplitude == Approx(ref.harmonics[j].amplitude).epsilon(1e-12));
+        CHECK(std::remainder(f.harmonics[j].phase - ref.harmonics[j].phase, 2 * kPi) == Approx(0.0).margin(1e-12));
     }
     for (int i = 0; i < 15; ++i) CHECK(f(2 * kPi * i / 15) == Approx(s[i]).epsilon(1e-13));
 }
@@ -39,7 +36,7 @@ TEST_CASE("square-wave stiffness: 256-point DFT harmonics match docs/theory.md s
     const FourierSeries f = fourier_from_samples(testcases::square_wave_samples(256), 7);
     const double ref[7] = {0.3265, 0.1024, 0.0660, 0.0823, 0.0017, 0.0540, 0.0303};
     CHECK(f.mean == Approx(1.0).epsilon(1e-14));
-    for (int j = 0; j < 7; ++j) CHECK(f.amplitude[j] / f.mean == Approx(ref[j]).margin(5e-5));
+    for (int j = 0; j < 7; ++j) CHECK(f.harmonics[j].amplitude / f.mean == Approx(ref[j]).margin(5e-5));
 }
 
 TEST_CASE("fourier_from_samples rejects too many harmonics", "[exact]") {

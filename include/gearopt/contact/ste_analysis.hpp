@@ -12,14 +12,15 @@
 //     (eq. 8), same convention, in N/mm (×1e3 for N/m);
 // plus the free functions m_e (eq. 2) and ω_n = sqrt(k0/m_e) (eq. 10).
 //
-// FFTW plans are created once per N under a mutex (FFTW's planner is not thread-safe) and executed
-// with the new-array interface, which is; so analyze_ste may be called from many threads at once.
-// Any other code in the process that calls the FFTW planner must take fftw_planner_mutex() too.
+// The series come from common/fourier.hpp (FFTW r2c). analyze_ste may be called from many threads at
+// once: each call plans its own transform (FFTW_ESTIMATE, serialized inside common/fourier.cpp) unless
+// the caller passes one it owns (the overload with a RealDft, for loops over many curves of one N).
 #pragma once
+
+#include <gearopt/common/fourier.hpp>
 
 #include <Eigen/Core>
 
-#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -35,11 +36,9 @@ struct SteRequest {
     int harmonic_count = 7;           ///< K ≥ 1, K ≤ (N−1)/2; used by harmonics and mesh_stiffness
 };
 
-/// One term A cos(j ω t − φ).
-struct Harmonic {
-    double amplitude = 0;  ///< A_j ≥ 0 (unit of the series)
-    double phase = 0;      ///< φ_j [rad] in (−π, π]; meaningless where A_j is at rounding level
-};
+using gearopt::FourierSeries;
+using gearopt::Harmonic;
+using gearopt::RealDft;
 
 /// Mesh stiffness along the line of action (eqs. 6, 8).
 struct MeshStiffness {
@@ -62,13 +61,12 @@ struct SteAnalysis {
 /// the mesh stiffness). Throws InputError for invalid input or a request the samples cannot resolve.
 /// Thread-safe.
 SteAnalysis analyze_ste(const Eigen::VectorXd& ste_mm, double total_load, const SteRequest& request);
+/// The same with a transform the caller owns (dft.size() == N, else std::logic_error).
+SteAnalysis analyze_ste(const Eigen::VectorXd& ste_mm, double total_load, const SteRequest& request,
+                        const RealDft& dft);
 
 /// Fourier coefficients of N equally spaced samples of one period: mean and harmonics j = 1..count,
-/// convention x_k = mean + Σ A_j cos(2π jk/N − φ_j); count ≤ (N−1)/2. Thread-safe (FFTW).
-struct FourierSeries {
-    double mean = 0;
-    std::vector<Harmonic> harmonics;
-};
+/// convention x_k = mean + Σ A_j cos(2π jk/N − φ_j); count ≤ (N−1)/2. Thread-safe.
 FourierSeries fourier_series(const Eigen::VectorXd& samples, int count);
 
 /// Equivalent mass m_e [kg] of eq. 2, m_e = (r_b1²/I1 + r_b2²/I2)⁻¹, from base radii [mm] and rotary
@@ -78,8 +76,5 @@ double equivalent_mass_kg(double base_radius1_mm, double base_radius2_mm, double
 
 /// ω_n = sqrt(k0/m_e) [rad/s] of eq. 10 from the mean mesh stiffness k0 [N/mm] and m_e [kg] (both > 0).
 double natural_frequency_rad_s(double mean_stiffness_n_per_mm, double equivalent_mass_kg);
-
-/// The mutex that guards every FFTW planner call in gearopt.
-std::mutex& fftw_planner_mutex();
 
 }  // namespace gearopt::contact

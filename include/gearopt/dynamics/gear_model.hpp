@@ -22,24 +22,20 @@
 // eq. 3 as printed.
 #pragma once
 
+#include <gearopt/common/fourier.hpp>
+
 #include <string>
 #include <vector>
 
 namespace gearopt::dyn {
 
 /// Real Fourier series of a periodic function of the mesh phase θ [rad] (one mesh period = 2π):
-/// k(θ) = mean + Σ_{j=1..N} amplitude[j−1] cos(jθ − phase[j−1]) (paper eq. 8).
-struct FourierSeries {
-    double mean = 0.0;
-    std::vector<double> amplitude;  ///< #harmonics amplitudes k_j ≥ 0 (units of the samples)
-    std::vector<double> phase_rad;  ///< #harmonics phases φ_j [rad]
+/// k(θ) = mean + Σ_{j=1..N} A_j cos(jθ − φ_j) (paper eq. 8); the one series type (common/fourier.hpp).
+using gearopt::FourierSeries;
+using gearopt::Harmonic;
 
-    [[nodiscard]] int harmonics() const { return static_cast<int>(amplitude.size()); }
-    [[nodiscard]] double operator()(double theta_rad) const;
-};
-
-/// DFT of n samples taken at phases θ_i = 2π i/n, i = 0..n−1 (first sample at phase 0), truncated to
-/// `harmonics` harmonics; harmonics = −1 keeps all N = ⌊(n−1)/2⌋ that n samples resolve (paper: n = 15,
+/// DFT (the one FFTW transform, common/fourier.hpp) of n samples taken at phases θ_i = 2π i/n,
+/// i = 0..n−1 (first sample at phase 0), truncated to `harmonics` harmonics; harmonics = −1 keeps all N = ⌊(n−1)/2⌋ that n samples resolve (paper: n = 15,
 /// N = 7). With n = 2N+1 the series interpolates the samples; oversampled data (n ≫ 2N) avoids the
 /// aliasing of a coarse DFT (docs/theory.md §13.1). Throws InputError for n < 3 or harmonics > ⌊(n−1)/2⌋.
 [[nodiscard]] FourierSeries fourier_from_samples(const std::vector<double>& samples, int harmonics = -1);
