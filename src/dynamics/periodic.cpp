@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 namespace gearopt::dyn {
 namespace {
@@ -428,6 +429,97 @@ double transient_cycle_estimate(double omega, double zeta, double delta0, double
     return omega * std::log(std::max(delta0 / tol, 1.0)) / (kTwoPi * zeta);
 }
 
+namespace {
+/// Periods the transient may run before the search gives up (o.max_transient_periods, 0 = from ζ).
+int steady_transient_budget(const GearDynamicModel& model, double omega, const SteadyStateOptions& o) {
+    if (o.max_transient_periods != 0) return o.max_transient_periods;
+    const double est = transient_cycle_estimate(omega, model.parameters().damping_ratio, 1.0, o.shooting_tolerance);
+    return static_cast<int>(std::min(20000.0, std::max(200.0, 3.0 * est)));
+}
+
+/// Distance from x to the nearest point of a candidate orbit (and that point, if asked).
+double steady_orbit_distance(const Candidate& c, const State& x, const State** nearest) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const State& p : c.points) {
+        const double d = max_norm(x, p);
+        if (d < best) {
+            best = d;
+            if (nearest) *nearest = &p;
+        }
+    }
+    return best;
+}
+
+/// The steady state once the transient reached candidate c at `point`; `others` candidates not reached.
+SteadyState steady_accept(SteadyState s, const Candidate& c, const State& point, int others) {
+    s.unreached_orbits_found = others;
+    s.status = SteadyStatus::periodic;
+    s.period = c.period;
+    s.state = point;
+    s.multipliers = c.multipliers;
+    s.multipliers_available = true;
+    s.monodromy_det = c.det;
+    s.shooting_residual = c.residual;
+    s.stats = c.stats;
+    s.counters += s.shooting_counters;
+    return s;
+}
+
+/// A new stable candidate from a converged shooting on P^p at y: its minimal period q, multipliers and
+/// orbit points; none if it is a candidate already known or unstable (counted in s).
+std::optional<Candidate> steady_new_candidate(const GearDynamicModel& model, double omega, const State& y, int p,
+                                              const SteadyStateOptions& o, bool events,
+                                              const std::vector<Candidate>& candidates, SteadyState& s) {
+    const IntegrationOptions& io = o.integration;
+    // Minimal period: halve while the orbit is also a fixed point of P^{q/2}.
+    int q = p;
+    while (q > 1) {
+        const PeriodMap half = run_periods<2>(model, omega, y, q / 2, io, events, false, false);
+        s.shooting_counters += half.counters;
+        if (max_norm(half.y_end, y) >= o.distinct_orbit_tolerance) break;
+        q /= 2;
+    }
+    // converged again onto a candidate already waiting for the transient
+    for (const Candidate& c : candidates)
+        if (c.period == q && steady_orbit_distance(c, y, nullptr) < o.distinct_orbit_tolerance) return std::nullopt;
+    const PeriodMap fin = run_periods<6>(model, omega, y, q, io, events, false, true);
+    s.shooting_counters += fin.counters;
+    const auto mu = floquet_multipliers(fin.monodromy);
+    const double mu_max = std::max(std::abs(mu[0]), std::abs(mu[1]));
+    if (!(mu_max < 1.0)) {
+        ++s.unstable_orbits_found;
+        return std::nullopt;
+    }
+    Candidate c;
+    c.period = q;
+    c.multipliers = mu;
+    c.det = det2(fin.monodromy);
+    c.residual = max_norm(fin.y_end, y);
+    c.stats = fin.stats;
+    c.points.push_back(y);
+    for (int i = 1; i < q; ++i) {
+        const PeriodMap step = run_periods<2>(model, omega, c.points.back(), 1, io, events, false, false);
+        s.shooting_counters += step.counters;
+        c.points.push_back(step.y_end);
+    }
+    return c;
+}
+
+/// No stable orbit reached: what the simulation does over the last stretch, from y.
+SteadyState steady_not_periodic(const GearDynamicModel& model, double omega, const State& y,
+                                const SteadyStateOptions& o, bool events, SteadyState s) {
+    const PeriodMap tail = run_periods<2>(model, omega, y, o.statistics_periods, o.integration, events, false, true);
+    s.counters += tail.counters;
+    s.counters += s.shooting_counters;
+    s.status = SteadyStatus::not_periodic;
+    s.period = 0;
+    s.state = tail.y_end;
+    s.stats = tail.stats;
+    s.multipliers_available = false;
+    return s;
+}
+}  // namespace
+
 SteadyState find_steady_state(const GearDynamicModel& model, double omega, const State& y_start,
                               const SteadyStateOptions& o) {
     check_omega(omega, "find_steady_state");
@@ -436,11 +528,7 @@ SteadyState find_steady_state(const GearDynamicModel& model, double omega, const
     const bool events = io.contact == ContactModel::exact;
     SteadyState s;
     s.omega = omega;
-    int budget = o.max_transient_periods;
-    if (budget == 0) {
-        const double est = transient_cycle_estimate(omega, model.parameters().damping_ratio, 1.0, o.shooting_tolerance);
-        budget = static_cast<int>(std::min(20000.0, std::max(200.0, 3.0 * est)));
-    }
+    int budget = steady_transient_budget(model, omega, o);
     const int hard_budget = std::max(budget, 20000);  // extended only for a slowly approached candidate
     // Ring of the last max_period + 1 period-boundary states.
     const int ring = o.max_period + 1;
@@ -454,32 +542,6 @@ SteadyState find_steady_state(const GearDynamicModel& model, double omega, const
     GearRhs<2> rhs{&model, omega, io.contact};
     const double period = kTwoPi / omega;
 
-    auto accept = [&](const Candidate& c, const State& point, int others) {
-        s.unreached_orbits_found = others;
-        s.status = SteadyStatus::periodic;
-        s.period = c.period;
-        s.state = point;
-        s.multipliers = c.multipliers;
-        s.multipliers_available = true;
-        s.monodromy_det = c.det;
-        s.shooting_residual = c.residual;
-        s.stats = c.stats;
-        s.counters += s.shooting_counters;
-        return s;
-    };
-    // Distance from x to the nearest point of a candidate orbit.
-    auto distance = [](const Candidate& c, const State& x, const State** nearest) {
-        double best = std::numeric_limits<double>::infinity();
-        for (const State& p : c.points) {
-            const double d = max_norm(x, p);
-            if (d < best) {
-                best = d;
-                if (nearest) *nearest = &p;
-            }
-        }
-        return best;
-    };
-
     for (int k = 1; k <= std::min(budget, hard_budget); ++k) {
         at(k) = integrate_one_period<2>(rhs, at(k - 1), period, io.ode, events, h, s.counters,
                                         [](const DenseStep<2>&) {});
@@ -488,8 +550,8 @@ SteadyState find_steady_state(const GearDynamicModel& model, double omega, const
         int waiting_period = 0;  // period of a candidate the transient is closing in on
         for (const Candidate& c : candidates) {
             const State* nearest = nullptr;
-            const double d = distance(c, at(k), &nearest);
-            if (d <= o.reach_distance) return accept(c, *nearest, static_cast<int>(candidates.size()) - 1);
+            const double d = steady_orbit_distance(c, at(k), &nearest);
+            if (d <= o.reach_distance) return steady_accept(s, c, *nearest, static_cast<int>(candidates.size()) - 1);
             if (d < o.capture_distance) waiting_period = c.period;
         }
         for (int p = 1; p <= o.max_period && p <= k; p *= 2) {
@@ -505,63 +567,24 @@ SteadyState find_steady_state(const GearDynamicModel& model, double omega, const
             ++s.shooting_attempts;
             const ShootResult r = shoot(model, omega, at(k), p, o, s.shooting_counters);
             if (!r.converged) continue;
-            // Minimal period: halve while the orbit is also a fixed point of P^{q/2}.
-            int q = p;
-            while (q > 1) {
-                const PeriodMap half = run_periods<2>(model, omega, r.y, q / 2, io, events, false, false);
-                s.shooting_counters += half.counters;
-                if (max_norm(half.y_end, r.y) >= o.distinct_orbit_tolerance) break;
-                q /= 2;
-            }
-            bool known = false;  // converged again onto a candidate already waiting for the transient
-            for (const Candidate& c : candidates)
-                if (c.period == q && distance(c, r.y, nullptr) < o.distinct_orbit_tolerance) known = true;
-            if (known) continue;
-            const PeriodMap fin = run_periods<6>(model, omega, r.y, q, io, events, false, true);
-            s.shooting_counters += fin.counters;
-            const auto mu = floquet_multipliers(fin.monodromy);
-            const double mu_max = std::max(std::abs(mu[0]), std::abs(mu[1]));
-            if (!(mu_max < 1.0)) {
-                ++s.unstable_orbits_found;
-                continue;
-            }
-            Candidate c;
-            c.period = q;
-            c.multipliers = mu;
-            c.det = det2(fin.monodromy);
-            c.residual = max_norm(fin.y_end, r.y);
-            c.stats = fin.stats;
-            c.points.push_back(r.y);
-            for (int i = 1; i < q; ++i) {
-                const PeriodMap step = run_periods<2>(model, omega, c.points.back(), 1, io, events, false, false);
-                s.shooting_counters += step.counters;
-                c.points.push_back(step.y_end);
-            }
+            std::optional<Candidate> c = steady_new_candidate(model, omega, r.y, p, o, events, candidates, s);
+            if (!c) continue;
             const State* nearest = nullptr;
-            const double dc = distance(c, at(k), &nearest);
-            if (dc <= o.reach_distance) return accept(c, *nearest, static_cast<int>(candidates.size()));
+            const double dc = steady_orbit_distance(*c, at(k), &nearest);
+            if (dc <= o.reach_distance) return steady_accept(s, *c, *nearest, static_cast<int>(candidates.size()));
             // Give a slow approach (|μ| near 1) twice the time its multipliers need, once, bounded.
-            const double rho = std::pow(mu_max, 1.0 / q);  // contraction per period
+            const double mu_max = std::max(std::abs(c->multipliers[0]), std::abs(c->multipliers[1]));
+            const double rho = std::pow(mu_max, 1.0 / c->period);  // contraction per period
             if (rho < 1.0) {
                 const double need = std::log(o.reach_distance / dc) / std::log(rho);
-                budget = std::max(budget, static_cast<int>(std::min(double(hard_budget), k + 2.0 * need + 3.0 * q)));
+                budget = std::max(budget, static_cast<int>(std::min(double(hard_budget), k + 2.0 * need + 3.0 * c->period)));
             }
-            candidates.push_back(std::move(c));
+            candidates.push_back(std::move(*c));
             break;  // wait for the transient (checked at the next boundaries)
         }
     }
     s.unreached_orbits_found = static_cast<int>(candidates.size());
-    // No stable orbit reached: report what the simulation does over the last stretch.
-    const PeriodMap tail = run_periods<2>(model, omega, at(s.transient_periods), o.statistics_periods, io, events,
-                                          false, true);
-    s.counters += tail.counters;
-    s.counters += s.shooting_counters;
-    s.status = SteadyStatus::not_periodic;
-    s.period = 0;
-    s.state = tail.y_end;
-    s.stats = tail.stats;
-    s.multipliers_available = false;
-    return s;
+    return steady_not_periodic(model, omega, at(s.transient_periods), o, events, s);
 }
 
 }  // namespace gearopt::dyn

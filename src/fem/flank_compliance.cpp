@@ -148,64 +148,37 @@ std::string default_cache_dir() {
     return ".gearopt-cache";
 }
 
-FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSettings& mesh_settings,
-                                         const ComplianceSettings& settings, const std::optional<std::string>& cache_dir) {
-    const auto t0 = std::chrono::steady_clock::now();
-    settings.validate("compliance settings of the " + g.name, g.m);
-    const ComplianceSettings s = settings.resolved(g.m);
-    const double depth = *s.reference_depth_mm, a = *s.load_half_width_mm;
-    // A reference point outside the mesh: the depth does not fit this tooth (say which input set it).
-    const auto locate_reference = [&](const PointLocator& locator, const Eigen::Vector2d& p, const auto& what) {
-        if (auto w = locator.try_locate(p)) return *w;
-        throw InputError("compliance settings of the " + g.name + ": the FE reference point " + fmt_mm(depth) +
-                         " mm under " + what() + " lies outside the tooth " +
-                         length_origin(settings.reference_depth_mm, "reference_depth_mm", "m/3") +
-                         "; give a smaller [fem] reference_depth_mm (module " + fmt_mm(g.m) + " mm)");
-    };
-    const std::string key = compliance_cache_key(g, mesh_settings, s);
-    FlankCompliance c;
-    c.gear_name = g.name;
-    const std::optional<std::filesystem::path> entry =
-        cache_dir && usable_cache_dir(*cache_dir) ? std::optional(compliance_cache_file(*cache_dir, key)) : std::nullopt;
-    if (entry) {
-        const CacheRead read = load_compliance_entry(*entry, key, s.samples, s.max_offset, c);
-        if (read.status == CacheLookup::hit) {
-            c.from_cache = true;
-            c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            return c;
-        }
-        if (read.status == CacheLookup::invalid)
-            std::fprintf(stderr, "gearopt: warning: FE compliance cache entry %s %s; computing it again\n",
-                         entry->c_str(), read.reason.c_str());
-    }
+namespace {
+/// A reference point outside the mesh: the depth does not fit this tooth (say which input set it).
+template <class What>
+PointWeights locate_reference(const PointLocator& locator, const Eigen::Vector2d& p, const What& what,
+                              const GearGeometry& g, const ComplianceSettings& settings, double depth) {
+    if (auto w = locator.try_locate(p)) return *w;
+    throw InputError("compliance settings of the " + g.name + ": the FE reference point " + fmt_mm(depth) +
+                     " mm under " + what() + " lies outside the tooth " +
+                     length_origin(settings.reference_depth_mm, "reference_depth_mm", "m/3") +
+                     "; give a smaller [fem] reference_depth_mm (module " + fmt_mm(g.m) + " mm)");
+}
 
-    const GearBody body = build_gear_body(g, mesh_settings);
-    const Mesh& mesh = body.mesh;
-    const int half = (body.teeth - 1) / 2;
-    require(s.max_offset <= half, "compliance settings of the " + g.name, "fem.neighbour_teeth", s.max_offset,
-            "the rule: at most ([fem] teeth − 1)/2 = " + std::to_string(half) + " neighbours are modelled");
-    c.z = g.z;
-    c.max_offset = s.max_offset;
-    c.depth = depth;
-    c.load_half_width = a;
-    c.dofs = mesh.dof_count();
-    c.elements = mesh.element_count();
-
-    // Sample roll angles: uniform in arc length (s = r_b ξ²/2) from a_ref above the form circle to the tip.
+/// Sample roll angles: uniform in arc length (s = r_b ξ²/2) from a_ref above the form circle to the tip.
+std::vector<double> flank_sample_rolls(const GearGeometry& g, double a, int n) {
     const double xi_form = g.roll_angle(g.r_form), xi_tip = g.roll_angle(g.ra);
     const double xi_lo = std::sqrt(xi_form * xi_form + 2.0 * a / g.rb);
-    const int n = s.samples;
-    c.roll.resize(n);
-    for (int i = 0; i < n; ++i) c.roll[i] = std::sqrt(xi_lo * xi_lo + (xi_tip * xi_tip - xi_lo * xi_lo) * i / (n - 1.0));
-    c.tip_corner = g.involute_point(g.ra);
+    std::vector<double> roll(n);
+    for (int i = 0; i < n; ++i) roll[i] = std::sqrt(xi_lo * xi_lo + (xi_tip * xi_tip - xi_lo * xi_lo) * i / (n - 1.0));
+    return roll;
+}
 
-    // Stiffness, bore clamped: every prescribed value is zero, so K_ff assembled directly is all that is
-    // needed (no lift in reduce_load). One factorization.
-    const PlaneStrainMaterial material{g.E, g.nu};
-    const DofMap dofs(mesh.dof_count(), clamp_nodes(body.bore_nodes));
-    const CholmodFactor factor(assemble_stiffness(mesh, material, dofs));
-
-    // Load cases: n distributed normal loads on tooth 0's right flank, then tip-corner x and y.
+/// The n + 2 load cases: n Hertz-distributed normal loads (unit resultant) on tooth 0's right flank at
+/// the sample rolls, then the tip corner's x and y.
+struct FlankLoadCases {
+    Eigen::MatrixXd F;                               ///< dofs × (n + 2)
+    std::vector<Eigen::Vector2d> points, normals;    ///< flank samples and their outward normals
+};
+FlankLoadCases flank_load_cases(const GearGeometry& g, const GearBody& body, const std::vector<double>& roll,
+                                double a, const ComplianceSettings& settings) {
+    const Mesh& mesh = body.mesh;
+    const int n = static_cast<int>(roll.size());
     const std::vector<BoundaryEdge> boundary = boundary_edges(mesh);
     // Lengths below in units of the paper's module (3 mm), so the model is the same at any size.
     const double scale = g.m / 3.0;
@@ -216,10 +189,14 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     };
     const std::vector<BoundaryEdge> flank_edges = edges_where(mesh, boundary, on_flank);
     if (flank_edges.empty()) throw NumericalError("gear mesh of the " + g.name + ": no boundary edge found on the loaded flank");
-    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(mesh.dof_count(), n + 2);
-    std::vector<Eigen::Vector2d> points(n), normals(n);
+    FlankLoadCases out;
+    Eigen::MatrixXd& F = out.F;
+    F = Eigen::MatrixXd::Zero(mesh.dof_count(), n + 2);
+    std::vector<Eigen::Vector2d>&points = out.points, &normals = out.normals;
+    points.resize(n);
+    normals.resize(n);
     for (int j = 0; j < n; ++j) {
-        const double R = g.radius_at_roll(c.roll[j]);
+        const double R = g.radius_at_roll(roll[j]);
         points[j] = g.involute_point(R);
         normals[j] = involute_normal(g, R);
         const Eigen::Vector2d p = points[j], nrm = normals[j], tan(-nrm.y(), nrm.x());
@@ -249,10 +226,16 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
     }
     F(dof_index(body.tip_corner_node, 0), n) = 1.0;
     F(dof_index(body.tip_corner_node, 1), n + 1) = 1.0;
-    const Eigen::MatrixXd U = dofs.expand(factor.solve(dofs.reduce_load({}, F)));
-    if (!U.allFinite()) throw NumericalError("FE solve of the " + g.name + " returned non-finite displacements");
+    return out;
+}
 
-    // Readings at the reference points of teeth −K..K.
+/// Readings of the displacements U (one column per load case) at the reference points, `depth` under
+/// the flank samples and the tip corner, of teeth −K..K: fills c.nn, flank_from_tip, tip_from_flank,
+/// tip_from_tip.
+void read_reference_points(const GearGeometry& g, const Mesh& mesh, const FlankLoadCases& loads,
+                           const Eigen::MatrixXd& U, const ComplianceSettings& settings, FlankCompliance& c) {
+    const int n = static_cast<int>(c.roll.size());
+    const double depth = c.depth;
     const PointLocator locator(mesh);
     const Eigen::Vector2d tip_normal = involute_normal(g, g.ra);
     const Eigen::Vector2d tip_ref = c.tip_corner - depth * tip_normal;
@@ -266,12 +249,13 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
         std::vector<PointWeights> w(n);
         std::vector<Eigen::Vector2d> nk(n);
         for (int i = 0; i < n; ++i) {
-            w[i] = locate_reference(locator, to_tooth(points[i] - depth * normals[i], k, g.z), [&] {
+            w[i] = locate_reference(locator, to_tooth(loads.points[i] - depth * loads.normals[i], k, g.z), [&] {
                 return "flank sample " + std::to_string(i) + " (radius " + fmt_mm(g.radius_at_roll(c.roll[i])) + " mm)";
-            });
-            nk[i] = to_tooth(normals[i], k, g.z);
+            }, g, settings, depth);
+            nk[i] = to_tooth(loads.normals[i], k, g.z);
         }
-        const PointWeights wt = locate_reference(locator, to_tooth(tip_ref, k, g.z), [] { return std::string("the tip corner"); });
+        const PointWeights wt = locate_reference(locator, to_tooth(tip_ref, k, g.z),
+                                                 [] { return std::string("the tip corner"); }, g, settings, depth);
         for (int j = 0; j < n + 2; ++j) {
             const auto col = U.col(j);
             const Eigen::Vector2d ut = from_tooth(interpolate(wt, col), k, g.z);
@@ -284,6 +268,57 @@ FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSe
             else c.tip_from_tip[ko].col(j - n) = ut;
         }
     }
+}
+}  // namespace
+
+FlankCompliance compute_flank_compliance(const GearGeometry& g, const GearMeshSettings& mesh_settings,
+                                         const ComplianceSettings& settings, const std::optional<std::string>& cache_dir) {
+    const auto t0 = std::chrono::steady_clock::now();
+    settings.validate("compliance settings of the " + g.name, g.m);
+    const ComplianceSettings s = settings.resolved(g.m);
+    const double depth = *s.reference_depth_mm, a = *s.load_half_width_mm;
+    const std::string key = compliance_cache_key(g, mesh_settings, s);
+    FlankCompliance c;
+    c.gear_name = g.name;
+    const std::optional<std::filesystem::path> entry =
+        cache_dir && usable_cache_dir(*cache_dir) ? std::optional(compliance_cache_file(*cache_dir, key)) : std::nullopt;
+    if (entry) {
+        const CacheRead read = load_compliance_entry(*entry, key, s.samples, s.max_offset, c);
+        if (read.status == CacheLookup::hit) {
+            c.from_cache = true;
+            c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            return c;
+        }
+        if (read.status == CacheLookup::invalid)
+            std::fprintf(stderr, "gearopt: warning: FE compliance cache entry %s %s; computing it again\n",
+                         entry->c_str(), read.reason.c_str());
+    }
+
+    const GearBody body = build_gear_body(g, mesh_settings);
+    const Mesh& mesh = body.mesh;
+    const int half = (body.teeth - 1) / 2;
+    require(s.max_offset <= half, "compliance settings of the " + g.name, "fem.neighbour_teeth", s.max_offset,
+            "the rule: at most ([fem] teeth − 1)/2 = " + std::to_string(half) + " neighbours are modelled");
+    c.z = g.z;
+    c.max_offset = s.max_offset;
+    c.depth = depth;
+    c.load_half_width = a;
+    c.dofs = mesh.dof_count();
+    c.elements = mesh.element_count();
+    c.roll = flank_sample_rolls(g, a, s.samples);
+    c.tip_corner = g.involute_point(g.ra);
+
+    // Stiffness, bore clamped: every prescribed value is zero, so K_ff assembled directly is all that is
+    // needed (no lift in reduce_load). One factorization.
+    const PlaneStrainMaterial material{g.E, g.nu};
+    const DofMap dofs(mesh.dof_count(), clamp_nodes(body.bore_nodes));
+    const CholmodFactor factor(assemble_stiffness(mesh, material, dofs));
+
+    const FlankLoadCases loads = flank_load_cases(g, body, c.roll, a, settings);
+    const Eigen::MatrixXd U = dofs.expand(factor.solve(dofs.reduce_load({}, loads.F)));
+    if (!U.allFinite()) throw NumericalError("FE solve of the " + g.name + " returned non-finite displacements");
+
+    read_reference_points(g, mesh, loads, U, settings, c);
     c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (entry) {
         if (const std::string why = store_compliance_entry(*entry, key, c); !why.empty())

@@ -265,6 +265,111 @@ GearGeometry make_gear_geometry(const GearInput& in, const std::string& where, s
     return g;
 }
 
+namespace {
+/// Backlash from the tooth thicknesses on the operating pitch circles, the space width and the back-side
+/// phase (a0: the reference centre distance).
+void pair_set_backlash(PairGeometry& p, const PairInput& in, const std::string& where, double a0, double cos_aw) {
+    const GearGeometry& g1 = p.pinion;
+    const GearGeometry& g2 = p.gear;
+    const double p_w = 2.0 * kPi * p.r_w1 / g1.z;
+    const double s_w1 = g1.thickness_at(p.r_w1), s_w2 = g2.thickness_at(p.r_w2);
+    p.backlash_circumferential = p_w - s_w1 - s_w2;
+    p.backlash_loa = p.backlash_circumferential * cos_aw;
+    // A deficit below 1 µm is the rounding of published data (x to four decimals moves the thickness by
+    // ~0.3 µm): accepted as a tight mesh with a warning; a larger one is interference.
+    if (p.backlash_circumferential < 0 && p.backlash_circumferential >= -1e-3)
+        p.warnings.push_back("backlash " + fmt(p.backlash_circumferential, 5) +
+                             " mm: a tight mesh within the rounding of the data (treated as zero backlash)");
+    if (p.backlash_circumferential < -1e-3) {
+        const double inv_w0 = involute_function(g1.alpha) + 2.0 * (g1.x + g2.x) * std::tan(g1.alpha) / (g1.z + g2.z);
+        const double a_w0 = a0 * std::cos(g1.alpha) / std::cos(inverse_involute(inv_w0));
+        throw input_error(where, "pair.centre_distance_mm", p.a_w,
+                          "the rule: the teeth interfere (negative backlash " + fmt(p.backlash_circumferential, 4) +
+                              " mm); the zero-backlash centre distance is " + fmt(a_w0, 4) + " mm");
+    }
+    p.space_width_w1 = p_w - s_w1;
+    // Eq. 9's phase of the back-side mesh, in mesh-cycle radians: half the pinion tooth-space angle at
+    // the operating pitch circle times z1 (the pinion turns 2π/z1 per mesh cycle).
+    p.backside_phase = in.backside_phase_rad ? *in.backside_phase_rad : g1.z * p.space_width_w1 / (2.0 * p.r_w1);
+    if (in.backside_phase_rad && std::abs(*in.backside_phase_rad - g1.z * p.space_width_w1 / (2.0 * p.r_w1)) > 1e-3)
+        p.warnings.push_back("back-side stiffness phase: stated " + fmt(*in.backside_phase_rad) + " rad, geometry gives " +
+                             fmt(g1.z * p.space_width_w1 / (2.0 * p.r_w1)) + " rad (the stated value is used)");
+}
+
+/// Path of contact along the line of action (pinion roll lengths from T1), active profiles, interference.
+void pair_set_path_of_contact(PairGeometry& p, const std::string& where) {
+    const GearGeometry& g1 = p.pinion;
+    const GearGeometry& g2 = p.gear;
+    p.T1T2 = p.a_w * std::sin(p.alpha_w);
+    p.g_a1 = std::sqrt(g1.ra * g1.ra - g1.rb * g1.rb);
+    p.g_a2 = std::sqrt(g2.ra * g2.ra - g2.rb * g2.rb);
+    p.A = p.T1T2 - p.g_a2;
+    p.E = p.g_a1;
+    p.C = g1.rb * std::tan(p.alpha_w);
+    p.B = p.E - p.p_b;
+    p.D = p.A + p.p_b;
+    p.contact_ratio = (p.E - p.A) / p.p_b;
+    const double gear_sap_roll_length = p.T1T2 - p.g_a1;  // from T2
+    if (p.A <= 0 || gear_sap_roll_length <= 0)
+        throw input_error(where, p.A <= 0 ? "gear.outer_diameter_mm" : "pinion.outer_diameter_mm",
+                          p.A <= 0 ? 2 * g2.ra : 2 * g1.ra,
+                          "the rule: the mating tip circle must cut the line of action between T1 and T2 "
+                          "(contact below the base circle, involute interference)");
+    p.r_sap1 = std::sqrt(g1.rb * g1.rb + p.A * p.A);
+    p.r_sap2 = std::sqrt(g2.rb * g2.rb + gear_sap_roll_length * gear_sap_roll_length);
+    p.roll1 = {p.A / g1.rb, std::tan(p.alpha_w), p.g_a1 / g1.rb};
+    p.roll2 = {gear_sap_roll_length / g2.rb, std::tan(p.alpha_w), p.g_a2 / g2.rb};
+    p.fillet_interference1 = p.r_sap1 < g1.r_form;
+    p.fillet_interference2 = p.r_sap2 < g2.r_form;
+    if (p.fillet_interference1)
+        p.warnings.push_back("fillet interference on the pinion: start of active profile r = " + fmt(p.r_sap1, 4) +
+                             " mm lies below its form circle r = " + fmt(g1.r_form, 4) + " mm");
+    if (p.fillet_interference2)
+        p.warnings.push_back("fillet interference on the gear: start of active profile r = " + fmt(p.r_sap2, 4) +
+                             " mm lies below its form circle r = " + fmt(g2.r_form, 4) + " mm");
+    p.transmission_ratio = static_cast<double>(g1.z) / g2.z;
+}
+
+/// The blank as a solid of the generated section: its inertia stands in when none is given.
+void pair_set_blank_properties(PairGeometry& p) {
+    for (int k = 0; k < 2; ++k) {
+        GearGeometry& gg = k == 0 ? p.pinion : p.gear;
+        const SectionProperties sp = section_properties(p, k);
+        const double rho_b = gg.density * 1e-9 * gg.face_width;  // kg/mm³ × mm = kg/mm²
+        gg.blank_mass = rho_b * sp.area_mm2;
+        gg.blank_inertia = rho_b * sp.polar_moment_mm4 * 1e-6;    // kg mm² → kg m²
+        if (!(gg.inertia > 0)) gg.inertia = gg.blank_inertia, gg.inertia_from_blank = true;
+    }
+}
+
+/// Where the model leaves its validity (docs/theory.md §14): warnings, not errors.
+void pair_add_validity_warnings(PairGeometry& p) {
+    const GearGeometry& g1 = p.pinion;
+    const GearGeometry& g2 = p.gear;
+    if (p.contact_ratio < 1.0)
+        p.warnings.push_back("contact ratio " + fmt(p.contact_ratio, 4) +
+                             " < 1: contact is not continuous; the STE commands refuse this pair");
+    else if (p.contact_ratio < 1.1)
+        p.warnings.push_back("contact ratio " + fmt(p.contact_ratio, 4) +
+                             " is near 1: single contact over most of the cycle, the hand-over happens on the tip "
+                             "corners, so the STE depends on the tip edge model and on errors more than on the relief");
+    if (p.contact_ratio >= 2.0)
+        p.warnings.push_back("high contact ratio " + fmt(p.contact_ratio, 4) +
+                             " >= 2: the relief ranges (starts between the operating pitch point and the flank ends) "
+                             "and Harris's rule assume 1 < contact ratio < 2; results are outside the validated cases");
+    for (const GearGeometry* g : {&g1, &g2})
+        if (g->face_width < g->m)
+            p.warnings.push_back(g->name + " face width " + fmt(g->face_width, 3) + " mm is less than the module: the " +
+                                 "model is plane strain (a face wide against the tooth); a thin gear is closer to "
+                                 "plane stress, about (1 - nu^2) = " + fmt(1 - g->nu * g->nu, 3) + " times as stiff");
+    const double e_ratio = std::max(g1.E / g2.E, g2.E / g1.E);
+    if (e_ratio > 10.0)
+        p.warnings.push_back("the Young's moduli differ by a factor " + fmt(e_ratio, 1) +
+                             " > 10: the softer gear takes nearly all the deflection; the model (one linear material "
+                             "per body) is validated on steel pairs only");
+}
+}  // namespace
+
 PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
     PairGeometry p;
     p.pinion = make_gear_geometry(in.pinion, where, &p.warnings);
@@ -298,30 +403,7 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
     p.r_w1 = g1.rb / cos_aw;
     p.r_w2 = g2.rb / cos_aw;
 
-    // Backlash from the tooth thicknesses on the operating pitch circles.
-    const double p_w = 2.0 * kPi * p.r_w1 / g1.z;
-    const double s_w1 = g1.thickness_at(p.r_w1), s_w2 = g2.thickness_at(p.r_w2);
-    p.backlash_circumferential = p_w - s_w1 - s_w2;
-    p.backlash_loa = p.backlash_circumferential * cos_aw;
-    // A deficit below 1 µm is the rounding of published data (x to four decimals moves the thickness by
-    // ~0.3 µm): accepted as a tight mesh with a warning; a larger one is interference.
-    if (p.backlash_circumferential < 0 && p.backlash_circumferential >= -1e-3)
-        p.warnings.push_back("backlash " + fmt(p.backlash_circumferential, 5) +
-                             " mm: a tight mesh within the rounding of the data (treated as zero backlash)");
-    if (p.backlash_circumferential < -1e-3) {
-        const double inv_w0 = involute_function(g1.alpha) + 2.0 * (g1.x + g2.x) * std::tan(g1.alpha) / (g1.z + g2.z);
-        const double a_w0 = a0 * std::cos(g1.alpha) / std::cos(inverse_involute(inv_w0));
-        throw input_error(where, "pair.centre_distance_mm", p.a_w,
-                          "the rule: the teeth interfere (negative backlash " + fmt(p.backlash_circumferential, 4) +
-                              " mm); the zero-backlash centre distance is " + fmt(a_w0, 4) + " mm");
-    }
-    p.space_width_w1 = p_w - s_w1;
-    // Eq. 9's phase of the back-side mesh, in mesh-cycle radians: half the pinion tooth-space angle at
-    // the operating pitch circle times z1 (the pinion turns 2π/z1 per mesh cycle).
-    p.backside_phase = in.backside_phase_rad ? *in.backside_phase_rad : g1.z * p.space_width_w1 / (2.0 * p.r_w1);
-    if (in.backside_phase_rad && std::abs(*in.backside_phase_rad - g1.z * p.space_width_w1 / (2.0 * p.r_w1)) > 1e-3)
-        p.warnings.push_back("back-side stiffness phase: stated " + fmt(*in.backside_phase_rad) + " rad, geometry gives " +
-                             fmt(g1.z * p.space_width_w1 / (2.0 * p.r_w1)) + " rad (the stated value is used)");
+    pair_set_backlash(p, in, where, a0, cos_aw);
 
     // Tip clearance (tip of one gear against the root of the other).
     p.tip_clearance1 = p.a_w - g1.ra - g2.rf;
@@ -333,72 +415,14 @@ PairGeometry make_pair_geometry(const PairInput& in, const std::string& where) {
         throw input_error(where, "gear.outer_diameter_mm", 2 * g2.ra,
                           "the rule: the gear tip must clear the pinion root (clearance " + fmt(p.tip_clearance2, 4) + " mm)");
 
-    // Path of contact along the line of action (pinion roll lengths from T1).
-    p.T1T2 = p.a_w * std::sin(p.alpha_w);
-    p.g_a1 = std::sqrt(g1.ra * g1.ra - g1.rb * g1.rb);
-    p.g_a2 = std::sqrt(g2.ra * g2.ra - g2.rb * g2.rb);
-    p.A = p.T1T2 - p.g_a2;
-    p.E = p.g_a1;
-    p.C = g1.rb * std::tan(p.alpha_w);
-    p.B = p.E - p.p_b;
-    p.D = p.A + p.p_b;
-    p.contact_ratio = (p.E - p.A) / p.p_b;
-    const double gear_sap_roll_length = p.T1T2 - p.g_a1;  // from T2
-    if (p.A <= 0 || gear_sap_roll_length <= 0)
-        throw input_error(where, p.A <= 0 ? "gear.outer_diameter_mm" : "pinion.outer_diameter_mm",
-                          p.A <= 0 ? 2 * g2.ra : 2 * g1.ra,
-                          "the rule: the mating tip circle must cut the line of action between T1 and T2 "
-                          "(contact below the base circle, involute interference)");
-    p.r_sap1 = std::sqrt(g1.rb * g1.rb + p.A * p.A);
-    p.r_sap2 = std::sqrt(g2.rb * g2.rb + gear_sap_roll_length * gear_sap_roll_length);
-    p.roll1 = {p.A / g1.rb, std::tan(p.alpha_w), p.g_a1 / g1.rb};
-    p.roll2 = {gear_sap_roll_length / g2.rb, std::tan(p.alpha_w), p.g_a2 / g2.rb};
-    p.fillet_interference1 = p.r_sap1 < g1.r_form;
-    p.fillet_interference2 = p.r_sap2 < g2.r_form;
-    if (p.fillet_interference1)
-        p.warnings.push_back("fillet interference on the pinion: start of active profile r = " + fmt(p.r_sap1, 4) +
-                             " mm lies below its form circle r = " + fmt(g1.r_form, 4) + " mm");
-    if (p.fillet_interference2)
-        p.warnings.push_back("fillet interference on the gear: start of active profile r = " + fmt(p.r_sap2, 4) +
-                             " mm lies below its form circle r = " + fmt(g2.r_form, 4) + " mm");
-    p.transmission_ratio = static_cast<double>(g1.z) / g2.z;
+    pair_set_path_of_contact(p, where);
 
     check_stated(&p.warnings, "circumferential backlash [mm]", in.stated_backlash_mm, p.backlash_circumferential);
     check_stated(&p.warnings, "backlash on the line of action 2b [mm]", in.stated_backlash_loa_mm, p.backlash_loa);
     check_stated(&p.warnings, "transmission ratio", in.stated_transmission_ratio, p.transmission_ratio);
     check_stated(&p.warnings, "contact ratio", in.stated_contact_ratio, p.contact_ratio);
-    // The blank as a solid of the generated section: its inertia stands in when none is given.
-    for (int k = 0; k < 2; ++k) {
-        GearGeometry& gg = k == 0 ? p.pinion : p.gear;
-        const SectionProperties sp = section_properties(p, k);
-        const double rho_b = gg.density * 1e-9 * gg.face_width;  // kg/mm³ × mm = kg/mm²
-        gg.blank_mass = rho_b * sp.area_mm2;
-        gg.blank_inertia = rho_b * sp.polar_moment_mm4 * 1e-6;    // kg mm² → kg m²
-        if (!(gg.inertia > 0)) gg.inertia = gg.blank_inertia, gg.inertia_from_blank = true;
-    }
-
-    // Where the model leaves its validity (docs/theory.md §14): warnings, not errors.
-    if (p.contact_ratio < 1.0)
-        p.warnings.push_back("contact ratio " + fmt(p.contact_ratio, 4) +
-                             " < 1: contact is not continuous; the STE commands refuse this pair");
-    else if (p.contact_ratio < 1.1)
-        p.warnings.push_back("contact ratio " + fmt(p.contact_ratio, 4) +
-                             " is near 1: single contact over most of the cycle, the hand-over happens on the tip "
-                             "corners, so the STE depends on the tip edge model and on errors more than on the relief");
-    if (p.contact_ratio >= 2.0)
-        p.warnings.push_back("high contact ratio " + fmt(p.contact_ratio, 4) +
-                             " >= 2: the relief ranges (starts between the operating pitch point and the flank ends) "
-                             "and Harris's rule assume 1 < contact ratio < 2; results are outside the validated cases");
-    for (const GearGeometry* g : {&g1, &g2})
-        if (g->face_width < g->m)
-            p.warnings.push_back(g->name + " face width " + fmt(g->face_width, 3) + " mm is less than the module: the " +
-                                 "model is plane strain (a face wide against the tooth); a thin gear is closer to "
-                                 "plane stress, about (1 - nu^2) = " + fmt(1 - g->nu * g->nu, 3) + " times as stiff");
-    const double e_ratio = std::max(g1.E / g2.E, g2.E / g1.E);
-    if (e_ratio > 10.0)
-        p.warnings.push_back("the Young's moduli differ by a factor " + fmt(e_ratio, 1) +
-                             " > 10: the softer gear takes nearly all the deflection; the model (one linear material "
-                             "per body) is validated on steel pairs only");
+    pair_set_blank_properties(p);
+    pair_add_validity_warnings(p);
     check_load(p, in.torque_Nmm, where, "pair.torque_Nmm");
     return p;
 }
