@@ -65,9 +65,12 @@ add_library(gearopt_lib STATIC ${GEAROPT_LIB_SOURCES} ${GEAROPT_CODE_HASH_HEADER
 set_target_properties(gearopt_lib PROPERTIES UNITY_BUILD_BATCH_SIZE 14)  # ~4 batches: both cores busy
 target_include_directories(gearopt_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                            PRIVATE ${CHOLMOD_INCLUDE_DIR} ${PROJECT_BINARY_DIR}/generated)
+# toml++ and nlohmann-json are PRIVATE: no header under include/ includes them (the TOML reader is
+# src/io/toml_reader.hpp, the JSON builders src/io/json_reports.hpp), so a user of the library never
+# parses them. The app and the tests reach src/io/json_reports.hpp through ${PROJECT_SOURCE_DIR}/src.
 target_link_libraries(gearopt_lib
-  PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
-  PRIVATE gearopt_warnings PkgConfig::NLOPT_CXX PkgConfig::FFTW3 ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus gearopt_warnings PkgConfig::NLOPT_CXX PkgConfig::FFTW3 ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 target_compile_definitions(gearopt_lib PUBLIC GEAROPT_VERSION="${PROJECT_VERSION}")
 if(Pagmo_FOUND)
   target_link_libraries(gearopt_lib PRIVATE Pagmo::pagmo)
@@ -77,7 +80,8 @@ endif()
 # ---- the executable: CLI11, one file per subcommand ----
 file(GLOB GEAROPT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/app/*.cpp)
 add_executable(gearopt ${GEAROPT_APP_SOURCES})
-target_link_libraries(gearopt PRIVATE gearopt_lib CLI11::CLI11 gearopt_warnings)
+target_link_libraries(gearopt PRIVATE gearopt_lib CLI11::CLI11 nlohmann_json::nlohmann_json gearopt_warnings)
+target_include_directories(gearopt PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # ---- tests: one Catch2 executable for every stage; Catch2 tags become CTest labels ----
 if(GEAROPT_BUILD_TESTS)
@@ -98,8 +102,8 @@ if(GEAROPT_BUILD_TESTS)
   # CATCH_CONFIG_MAIN must precede the first include of catch.hpp, so the main stays out of the batches.
   set_source_files_properties(tests/catch_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   set_target_properties(gearopt_tests PROPERTIES UNITY_BUILD_MODE GROUP)
-  target_link_libraries(gearopt_tests PRIVATE gearopt_lib Catch2::Catch2 gearopt_warnings)
-  target_include_directories(gearopt_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(gearopt_tests PRIVATE gearopt_lib Catch2::Catch2 nlohmann_json::nlohmann_json gearopt_warnings)
+  target_include_directories(gearopt_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(gearopt_tests PRIVATE
     GEAROPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GEAROPT_BINARY_DIR="${PROJECT_BINARY_DIR}"
     GEAROPT_BINARY="$<TARGET_FILE:gearopt>")

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 
+#include <gearopt/common/error.hpp>
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/optimize_config.hpp>

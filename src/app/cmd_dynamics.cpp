@@ -13,6 +13,7 @@
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <chrono>
 #include <iostream>

@@ -8,6 +8,7 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 #include <gearopt/io/report.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <cmath>
 #include <iostream>

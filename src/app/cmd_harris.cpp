@@ -10,6 +10,7 @@
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/harris_report.hpp>
 #include <gearopt/io/output.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <algorithm>
 #include <chrono>

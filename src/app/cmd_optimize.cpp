@@ -16,6 +16,7 @@
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
 #include <gearopt/reliability/robust.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <chrono>
 #include <cstdio>

@@ -9,6 +9,7 @@
 #include <gearopt/io/plot.hpp>
 #include <gearopt/io/report.hpp>
 #include <gearopt/io/stiffness_report.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <algorithm>
 #include <chrono>

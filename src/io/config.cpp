@@ -8,7 +8,8 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/report.hpp>
 
-#include <nlohmann/json.hpp>
+#include "json_reports.hpp"
+#include "toml_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -227,9 +228,10 @@ ReliefInput read_relief(TableReader& t) {
 Case load_case(const std::string& path) {
     Case c;
     c.config.path = path;
-    c.config.document = parse_toml_file(path);
-    TableReader root(path, c.config.document, "");
-    for (const auto& [k, v] : c.config.document) {
+    auto document = std::make_shared<TomlDocument>(TomlDocument{parse_toml_file(path)});
+    c.config.document = document;
+    TableReader root(path, document->table, "");
+    for (const auto& [k, v] : document->table) {
         const std::string key(k.str());
         const auto& ks = known_sections();
         if (std::find(ks.begin(), ks.end(), key) == ks.end())
@@ -424,7 +426,7 @@ namespace gearopt::io {
 contact::EvaluatorSettings read_evaluator_settings(const CaseConfig& config) {
     contact::EvaluatorSettings s;
     const std::string& f = config.path;
-    if (const toml::table* t = config.document["fem"].as_table()) {
+    if (const toml::table* t = document_of(config)["fem"].as_table()) {
         TableReader r(f, *t, "fem");
         auto count = [&](const char* key, int fallback) {
             return static_cast<int>(r.integer_or(key, fallback, [](long long v) { return v >= 1 && v <= 400; }, "1 <= count <= 400"));
@@ -445,7 +447,7 @@ contact::EvaluatorSettings read_evaluator_settings(const CaseConfig& config) {
         s.use_cache = r.boolean_or("cache", s.use_cache);
         r.finish();
     }
-    if (const toml::table* t = config.document["contact"].as_table()) {
+    if (const toml::table* t = document_of(config)["contact"].as_table()) {
         TableReader r(f, *t, "contact");
         s.contact.positions = static_cast<int>(r.integer_or("positions", s.contact.positions));
         s.contact.tip_edge_radius_mm = r.optional_number("tip_edge_radius_mm");  // default: module / 15

@@ -6,6 +6,9 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/report.hpp>
 
+#include "json_reports.hpp"
+#include "toml_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -78,9 +81,9 @@ dyn::SweepDirection parse_sweep_direction(const std::string& text, const std::st
 
 DynamicsSettings read_dynamics_settings(const CaseConfig& config) {
     DynamicsSettings s;
-    const toml::table* t = config.document["dynamics"].as_table();
+    const toml::table* t = document_of(config)["dynamics"].as_table();
     if (!t) {
-        if (config.document.contains("dynamics"))
+        if (document_of(config).contains("dynamics"))
             throw input_error(config.path, "dynamics", "(not a table)", "the rule: [dynamics] must be a table");
         return s;
     }

@@ -4,6 +4,8 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/report.hpp>
 
+#include "json_reports.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <sstream>

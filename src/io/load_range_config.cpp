@@ -1,10 +1,12 @@
 // The [load_range] section of a case file (see io/optimize_config.hpp).
 #include <gearopt/io/optimize_config.hpp>
 
+#include "toml_reader.hpp"
+
 namespace gearopt::io {
 
 std::optional<opt::LoadRangeSettings> read_load_range_settings(const CaseConfig& config) {
-    const toml::table* t = config.document["load_range"].as_table();
+    const toml::table* t = document_of(config)["load_range"].as_table();
     if (!t) return std::nullopt;
     TableReader r(config.path, *t, "load_range");
     opt::LoadRangeSettings s;

@@ -3,6 +3,8 @@
 
 #include <gearopt/common/error.hpp>
 
+#include "toml_reader.hpp"
+
 namespace gearopt::io {
 
 std::string to_string(Strategy s) {
@@ -78,7 +80,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
     s.polish_options.initial_step = 0.1;
     if (config.relief.given) s.shape = config.relief.shape;
 
-    if (const toml::table* t = config.document["optimizer"].as_table()) {
+    if (const toml::table* t = document_of(config)["optimizer"].as_table()) {
         TableReader r(f, *t, "optimizer");
         const std::string st = r.string_or("strategy", "pipeline", {"ga", "surrogate", "pipeline"});
         s.strategy = st == "ga" ? Strategy::ga : st == "surrogate" ? Strategy::surrogate : Strategy::pipeline;
@@ -110,7 +112,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         read_pipeline(f, r, s);
         r.finish();
     }
-    if (const toml::table* t = config.document["surrogate"].as_table()) {
+    if (const toml::table* t = document_of(config)["surrogate"].as_table()) {
         TableReader r(f, *t, "surrogate");
         s.surrogate.pool_size = static_cast<std::size_t>(r.integer_or("pool_size", 200, [](long long v) { return v >= 1 && v <= 100000; }, "1 <= pool_size <= 100000"));
         s.surrogate.exact_per_generation = static_cast<std::size_t>(
@@ -128,7 +130,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         s.surrogate.kriging.log_transform = r.boolean_or("log_transform", false);
         r.finish();
     }
-    if (const toml::table* t = config.document["polish"].as_table()) {
+    if (const toml::table* t = document_of(config)["polish"].as_table()) {
         TableReader r(f, *t, "polish");
         const std::string a = r.string_or("algorithm", "bobyqa", {"bobyqa", "sbplx", "nelder_mead"});
         s.polish_options.algorithm = a == "bobyqa" ? opt::LocalAlgorithm::bobyqa
@@ -140,7 +142,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                                                     "0 < initial_step <= 0.5 (scaled units)");
         r.finish();
     }
-    if (const toml::table* t = config.document["robust"].as_table()) {
+    if (const toml::table* t = document_of(config)["robust"].as_table()) {
         TableReader r(f, *t, "robust");
         reliability::RobustSettings rs;
         rs.samples = static_cast<std::size_t>(r.integer_or("samples", 32, [](long long v) { return v >= 2 && v <= 10000; }, "2 <= samples <= 10000"));
@@ -155,7 +157,7 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                 "the rule: the robust objective is built on the peak-to-peak");
         s.robust = rs;
     }
-    if (config.document["load_range"].as_table() && !s.load_range)
+    if (document_of(config)["load_range"].as_table() && !s.load_range)
         throw InputError(f + ": [load_range] is read only with [optimizer] objective = \"load_range\"");
     require(!(s.load_range && s.robust), f, "optimizer.objective", "\"load_range\"",
             "the rule: the load-range and the robust objectives cannot be combined (remove [robust])");

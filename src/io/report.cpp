@@ -2,6 +2,8 @@
 #include <gearopt/io/report.hpp>
 #include <gearopt/common/units.hpp>
 
+#include "json_reports.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

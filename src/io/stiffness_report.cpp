@@ -1,6 +1,8 @@
 // Tooth-pair stiffness outputs (see the header).
 #include <gearopt/io/stiffness_report.hpp>
 
+#include "json_reports.hpp"
+
 #include <cstdio>
 #include <sstream>
 

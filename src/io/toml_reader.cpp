@@ -1,5 +1,5 @@
 // Strict TOML table reader (see the header).
-#include <gearopt/io/toml_reader.hpp>
+#include "toml_reader.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -229,6 +229,11 @@ toml::table parse_toml_file(const std::string& path) {
           << e.description();
         throw InputError(s.str());
     }
+}
+
+const toml::table& document_of(const CaseConfig& config) {
+    static const toml::table empty;
+    return config.document ? config.document->table : empty;
 }
 
 }  // namespace gearopt::io

@@ -8,6 +8,7 @@
 #include <gearopt/common/error.hpp>
 #include <gearopt/contact/ste_analysis.hpp>
 #include <gearopt/io/dynamics_report.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <algorithm>
 #include <cmath>

@@ -5,6 +5,7 @@
 #include <gearopt/common/error.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/report.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include "support/test_support.hpp"
 

@@ -7,6 +7,7 @@
 
 #include <gearopt/io/report.hpp>
 #include <gearopt/reliability/monte_carlo.hpp>
+#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <nlohmann/json.hpp>
 

@@ -4,14 +4,19 @@
 // rule (InputError → exit code 2).
 #pragma once
 
+#include <gearopt/common/error.hpp>  // load_case throws InputError
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
-#include <gearopt/io/toml_reader.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gearopt::io {
+
+/// The parsed TOML file (src/io/toml_reader.hpp): kept opaque so that no public header includes toml++.
+struct TomlDocument;
 
 /// One flank's relief as written in a file: each start in the form it was given (roll angle, length on the
 /// line of action or diameter). Converted to roll angles once the geometry is known (resolve_relief).
@@ -33,7 +38,9 @@ struct CaseConfig {
     std::string title;
     PairInput pair;
     ReliefInput relief;
-    toml::table document;  ///< the parsed file, for stage sections read by later stages
+    /// The parsed file, for the stage sections read by later stages (read only in src/io/; shared, so a
+    /// copied config refers to the same immutable document).
+    std::shared_ptr<const TomlDocument> document;
 };
 
 /// A loaded case: configuration, derived geometry and the validated relief design.
@@ -50,9 +57,6 @@ Case load_case(const std::string& path);
 /// Checks the stage sections ([fem], [contact], [optimizer], [surrogate], [polish], [robust], [dynamics])
 /// with the readers of the stages that use them.
 void validate_stage_sections(const CaseConfig& config);
-
-/// Reads a [relief] table (type, [relief.pinion], [relief.gear]).
-ReliefInput read_relief(TableReader& relief_table);
 
 /// Converts `r` to roll angles on `geometry` and checks every start in the unit it was given (the message
 /// names that key and its allowed range in that unit), then the whole design (validate_relief).

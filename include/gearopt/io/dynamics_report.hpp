@@ -1,7 +1,7 @@
 // The dynamic check of `gearopt dynamics` (paper §2 and §5, Figs. 5–8): the [dynamics] settings of a
 // case, the 1-DOF model data of a design from the exact evaluator's mesh stiffness (k = W/STE, eq. 6),
 // and the serialisation of its amplitude–frequency sweeps — dynamics.json (contract "dynamics"),
-// sweep.csv, the plots and the printed summary.
+// sweep.csv, the plots and the printed summary (dynamics.json: dynamics_json in src/io/json_reports.hpp).
 //
 // [dynamics] keys (all optional):
 //   samples      = 15      mesh positions of the STE evaluation per mesh cycle, i.e. DFT samples of k(t)
@@ -19,8 +19,6 @@
 #include <gearopt/geometry/relief.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/plot.hpp>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <functional>
@@ -69,10 +67,6 @@ struct DesignDynamics {
     dyn::GearDynamicModel model;
     std::vector<dyn::Sweep> sweeps;         ///< one per direction (backward first)
 };
-
-/// dynamics.json (contract "dynamics").
-nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
-                             const DynamicsSettings& s);
 
 /// sweep.csv: one row per design, direction and frequency; units in the column names.
 std::string dynamics_csv(const std::vector<DesignDynamics>& designs);

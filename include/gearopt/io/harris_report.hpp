@@ -1,11 +1,10 @@
-// Outputs of `gearopt harris`: harris.json, harris.csv, the Harris plot and the printed table.
+// Outputs of `gearopt harris`: harris.csv, the Harris plot and the printed table (harris.json: harris_json in
+// src/io/json_reports.hpp).
 #pragma once
 
 #include <gearopt/contact/load_range.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/io/plot.hpp>
-
-#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
@@ -19,10 +18,6 @@ struct HarrisDesign {
     ReliefDesign relief;
     std::vector<contact::LoadLevel> levels;
 };
-
-/// harris.json: design_torque_Nmm, the levels and per design the arrays of torque_Nmm, peak_to_peak_um,
-/// mean_um, harmonic_objective_um, harmonics_um and where its peak-to-peak is smallest and largest.
-nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairGeometry& g, double design_torque_Nmm);
 
 /// harris.csv: one row per design and level, units in the column names.
 std::string harris_csv(const std::vector<HarrisDesign>& designs, double design_torque_Nmm);

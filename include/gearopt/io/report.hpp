@@ -1,24 +1,15 @@
-// Serialisation of the geometry stage: geometry.json content and the printed calculation sheet.
+// Serialisation of the geometry and STE stages: the printed calculation sheet, the STE tables and report.
+// Their JSON (geometry.json, ste.json, the relief object) is built in src/io/json_reports.hpp, private to
+// io/ and app/, so that no public header includes nlohmann-json.
 #pragma once
 
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
 
-#include <nlohmann/json.hpp>
-
 #include <string>
 #include <vector>
 
 namespace gearopt::io {
-
-/// The geometry object of geometry.json / ste.json (contract "geometry").
-nlohmann::json geometry_json(const PairGeometry& g);
-
-/// Relief design as JSON (roll angles in degrees, root_end_roll_deg = start of active profile).
-nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
-
-/// Parses a JSON file (a result.json); a missing file or bad JSON is an InputError naming the file.
-nlohmann::json read_json_file(const std::string& path);
 
 /// Relief lengths on the line of action and start diameters of both flanks (the rows printed beside the
 /// roll angles of the paper's Table 5).
@@ -40,10 +31,6 @@ struct SteTiming {
     double evaluation_ms = 0;  ///< median of repeated complete evaluations
     int evaluation_repeats = 0;
 };
-
-/// ste.json (contract "ste").
-nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
-                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t);
 
 /// The per-position table of ste.csv.
 std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e);

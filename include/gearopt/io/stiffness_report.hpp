@@ -3,15 +3,13 @@
 
 #include <gearopt/contact/stiffness.hpp>
 
-#include <nlohmann/json.hpp>
-
 #include <optional>
 #include <string>
 
 namespace gearopt::io {
 
-/// `model` is empty at zero torque (nothing carries load); the ISO values need only the geometry.
-nlohmann::json stiffness_json(const std::optional<contact::ToothPairStiffness>& model, const contact::IsoStiffness& iso);
+/// The printed block (its JSON: stiffness_json in src/io/json_reports.hpp). `model` is empty at zero torque
+/// (nothing carries load); the ISO values need only the geometry.
 std::string stiffness_report(const std::optional<contact::ToothPairStiffness>& model, const contact::IsoStiffness& iso);
 
 }  // namespace gearopt::io

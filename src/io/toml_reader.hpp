@@ -1,9 +1,14 @@
 // Strict reading of one TOML table: every key must be consumed, so a misspelt key is an error
 // (a typo must not pass silently). Errors name the file, the key path, the value and the rule.
+//
+// Private to src/io/: toml++ is a heavy header (about 17 000 preprocessed lines), so only the .cpp files
+// that read TOML include it. The public io/config.hpp holds the parsed document behind an opaque
+// pointer (CaseConfig::document), defined here.
 #pragma once
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/geometry/gear.hpp>
+#include <gearopt/io/config.hpp>
 
 #include <functional>
 #include <optional>
@@ -68,5 +73,16 @@ private:
 
 /// Parses a TOML file; a syntax error becomes an InputError naming the file, line and column.
 toml::table parse_toml_file(const std::string& path);
+
+/// The parsed case file a CaseConfig refers to (io/config.hpp only forward-declares it).
+struct TomlDocument {
+    toml::table table;
+};
+
+/// The parsed file of `config`; an empty table for a CaseConfig that was not read from a file.
+const toml::table& document_of(const CaseConfig& config);
+
+/// Reads a [relief] table (type, [relief.pinion], [relief.gear]).
+ReliefInput read_relief(TableReader& relief_table);
 
 }  // namespace gearopt::io
