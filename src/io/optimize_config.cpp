@@ -38,6 +38,8 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
                                      "0 <= start_separation <= 3 (scaled units)");
     p.polish_starts = static_cast<std::size_t>(r.integer_or("polish_starts", static_cast<long long>(p.polish_starts),
                                                             [](long long v) { return v >= 1 && v <= 100; }, "1 <= polish_starts <= 100"));
+    p.bound_snap = r.number_or("bound_snap", p.bound_snap, [](double v) { return v >= 0 && v < 0.5; },
+                               "0 <= bound_snap < 0.5 (scaled units)");
     p.polish_fraction = r.number_or("polish_fraction", p.polish_fraction, [](double v) { return v >= 0 && v <= 0.9; },
                                     "0 <= polish_fraction <= 0.9");
     const std::string k = r.string_or("polish_method", "automatic", {"automatic", "minimax", "bobyqa", "none"});
@@ -52,12 +54,12 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
     p.cmaes.sigma0 = r.number_or("sigma0", p.cmaes.sigma0, [](double v) { return v > 0 && v <= 1; }, "0 < sigma0 <= 1 (scaled units)");
     p.cmaes.sigma_start = r.number_or("sigma_start", p.cmaes.sigma_start, [](double v) { return v > 0 && v <= 1; },
                                       "0 < sigma_start <= 1 (scaled units)");
-    p.cmaes.lambda = static_cast<std::size_t>(r.integer_or("lambda", 0, [](long long v) { return v == 0 || (v >= 4 && v <= 10000); },
+    p.cmaes.lambda = static_cast<std::size_t>(r.integer_or("lambda", static_cast<long long>(p.cmaes.lambda), [](long long v) { return v == 0 || (v >= 4 && v <= 10000); },
                                                            "lambda = 0 (4 + 3 ln d) or 4 <= lambda <= 10000"));
     p.cmaes.ipop_factor = r.number_or("ipop_factor", p.cmaes.ipop_factor, [](double v) { return v >= 1 && v <= 10; },
                                       "1 <= ipop_factor <= 10");
     p.cmaes.stall_generations = static_cast<std::size_t>(r.integer_or(
-        "stall_generations", 0, [](long long v) { return v >= 0 && v <= 100000; }, "0 (automatic) <= stall_generations <= 100000"));
+        "stall_generations", static_cast<long long>(p.cmaes.stall_generations), [](long long v) { return v >= 0 && v <= 100000; }, "0 (automatic) <= stall_generations <= 100000"));
     p.minimax.initial_radius = r.number_or("trust_radius", p.minimax.initial_radius, [](double v) { return v > 1e-6 && v <= 0.5; },
                                            "1e-6 < trust_radius <= 0.5 (scaled units)");
     p.minimax.fd_step = r.number_or("fd_step", p.minimax.fd_step, [](double v) { return v > 0 && v <= 0.01; },

@@ -43,9 +43,40 @@ std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const
 }  // namespace
 
 namespace {
-std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const std::vector<double>& start,
+// Active-bound probe: optima of relief problems often sit on a face of the box (a magnitude of exactly 0,
+// which also makes its start angle irrelevant), where a polish from a design slightly inside it stalls on
+// a plateau. Each coordinate within bound_snap (scaled) of a bound is moved onto it, one at a time,
+// greedily kept if the exact value drops. At most d exact evaluations; returns them.
+std::size_t snap_to_bounds(EvaluationRecorder& rec, const PipelineOptions& o, std::vector<double>& x, std::size_t budget) {
+    if (o.bound_snap <= 0.0) return 0;
+    const Bounds b = rec.problem().bounds();
+    const std::size_t e0 = rec.evaluations();
+    double fx = kInf;
+    for (std::size_t k = 0; k < x.size() && rec.evaluations() - e0 + 2 <= budget; ++k) {
+        const double w = b.upper[k] - b.lower[k], u = (x[k] - b.lower[k]) / w;
+        double target;
+        if (u > 0.0 && u < o.bound_snap) target = b.lower[k];
+        else if (u < 1.0 && u > 1.0 - o.bound_snap) target = b.upper[k];
+        else continue;
+        if (!std::isfinite(fx)) {  // the start's value (re-evaluated: exact and counted)
+            const Evaluation e = rec.evaluate(x);
+            fx = e.ok ? e.value : kInf;
+        }
+        std::vector<double> y = x;
+        y[k] = target;
+        const Evaluation e = rec.evaluate(y);
+        if (e.ok && e.value < fx) x = std::move(y), fx = e.value;
+    }
+    return rec.evaluations() - e0;
+}
+
+std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const std::vector<double>& start_in,
                         std::size_t budget, PipelineResult* res) {
     if (budget < 2) return 0;
+    std::vector<double> start = start_in;
+    const std::size_t snapped = snap_to_bounds(rec, o, start, budget / 4);
+    budget -= snapped;
+    if (budget < 2) return snapped;
     PolishKind kind = o.polish;
     if (kind == PolishKind::automatic) kind = rec.problem().has_curve() ? PolishKind::minimax : PolishKind::bobyqa;
     if (kind == PolishKind::minimax && !rec.problem().has_curve())
@@ -60,13 +91,13 @@ std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const
         b.max_evaluations = budget;
         p = polish(rec, start, b);
     } else {
-        return 0;
+        return snapped;
     }
     if (res) {
         res->polish_used = to_string(kind);
         res->polish_stop_reason = p.stop_reason;
     }
-    return p.evaluations;
+    return snapped + p.evaluations;
 }
 }  // namespace
 
@@ -109,6 +140,7 @@ void PipelineOptions::validate(std::size_t dimension) const {
     require(std::max(ga_fraction, 0.25) + polish_fraction < 1.0, w, "ga_fraction + polish_fraction", ga_fraction + polish_fraction, "< 1");
     require(start_separation >= 0.0, w, "start_separation", start_separation, "start_separation >= 0");
     require(polish_starts >= 1, w, "polish_starts", polish_starts, "polish_starts >= 1");
+    require(bound_snap >= 0.0 && bound_snap < 0.5, w, "bound_snap", bound_snap, "0 <= bound_snap < 0.5");
     cmaes.validate(dimension);
     minimax.validate();
     bobyqa.validate();

@@ -133,3 +133,38 @@ TEST_CASE("distinct_best keeps the best designs at least the separation apart", 
     CHECK(c[1] == std::vector<double>{5.1, 5});
     CHECK(c[2] == std::vector<double>{9, 9});
 }
+
+TEST_CASE("the pipeline's CMA-ES population is 20 by default, CMA-ES's own default stays 4 + 3 ln d", "[exact]") {
+    CHECK(PipelineOptions{}.cmaes.lambda == 20);
+    CHECK(CmaesOptions{}.lambda == 0);
+    CHECK(PipelineOptions{}.bound_snap == 0.0);  // the active-bound probe is a variant, off by default
+}
+
+namespace {
+// f = x0 + (x1 - 0.5)^2 on [0, 1]^2: the minimum sits on the face x0 = 0.
+class FaceProblem final : public Problem {
+public:
+    std::size_t dimension() const override { return 2; }
+    Bounds bounds() const override { return {{0.0, 0.0}, {1.0, 1.0}}; }
+    std::optional<double> evaluate(std::span<const double> x) const override { return x[0] + (x[1] - 0.5) * (x[1] - 0.5); }
+    std::string name() const override { return "face"; }
+};
+}  // namespace
+
+TEST_CASE("the active-bound probe moves a near-bound coordinate onto the face and counts its evaluations", "[exact]") {
+    const FaceProblem p;
+    EvaluationRecorder rec(p);
+    rec.keep_points();
+    (void)rec.evaluate(std::vector<double>{0.05, 0.7});   // near x0 = 0 (0.05 < 0.1) and not near any x1 bound
+    PipelineOptions o;
+    o.polish = PolishKind::none;
+    o.bound_snap = 0.1;
+    const std::size_t n = polish_designs(rec, o, 10);
+    CHECK(n == 2);  // the start re-evaluated, then x0 = 0 tried
+    CHECK(rec.evaluations() == 3);
+    REQUIRE(rec.has_best());
+    CHECK(rec.best_x() == std::vector<double>{0.0, 0.7});
+    CHECK(rec.best_value() == Approx(0.04).epsilon(1e-12));
+    o.bound_snap = 0.0;  // off: nothing evaluated
+    CHECK(polish_designs(rec, o, 10) == 0);
+}

@@ -24,6 +24,13 @@ namespace gearopt::opt {
 enum class PolishKind { automatic, minimax, bobyqa, none };  ///< automatic: minimax if has_curve(), else bobyqa
 [[nodiscard]] std::string to_string(PolishKind kind);
 
+/// The pipeline's CMA-ES settings: CmaesOptions with lambda = 20.
+[[nodiscard]] inline CmaesOptions pipeline_cmaes_defaults() {
+    CmaesOptions c;
+    c.lambda = 20;
+    return c;
+}
+
 struct PipelineOptions {
     std::size_t budget = 1000;         ///< exact evaluations in all
     /// Share of the surrogate GA phase, [0, 0.9] (0 = none), or -1 = automatic: none if the problem has a
@@ -36,8 +43,12 @@ struct PipelineOptions {
     PolishKind polish = PolishKind::automatic;
     std::size_t polish_starts = 3;     ///< designs polished after phase 2: the best, then the next best
                                        ///< distinct ones (start_separation apart), each to convergence
+    double bound_snap = 0.0;           ///< before each polish, coordinates within this scaled distance of a
+                                       ///< bound are tried on it (greedy, <= d exact evaluations); 0 = off
     SurrogateGaOptions surrogate;      ///< n_iter set from the budget; seed and threads from here
-    CmaesOptions cmaes;                ///< max_evaluations, starts, seed and threads set here
+    /// max_evaluations, starts, seed and threads set here. The pipeline's CMA-ES population is 20 (not
+    /// CMA-ES's 4 + 3 ln d = 10): better on case D at 1000 evaluations, seeds 1-15 and 101-115 (README).
+    CmaesOptions cmaes = pipeline_cmaes_defaults();
     MinimaxPolishOptions minimax;      ///< max_evaluations set from the budget
     PolishOptions bobyqa;              ///< max_evaluations set from the budget
     std::uint64_t seed = 1;
