@@ -60,6 +60,12 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
                                       "1 <= ipop_factor <= 10");
     p.cmaes.stall_generations = static_cast<std::size_t>(r.integer_or(
         "stall_generations", static_cast<long long>(p.cmaes.stall_generations), [](long long v) { return v >= 0 && v <= 100000; }, "0 (automatic) <= stall_generations <= 100000"));
+    p.cmaes.prescreen_factor = static_cast<std::size_t>(r.integer_or(
+        "prescreen_factor", static_cast<long long>(p.cmaes.prescreen_factor), [](long long v) { return v >= 1 && v <= 100; },
+        "1 (off) <= prescreen_factor <= 100"));
+    p.cmaes.prescreen_points = static_cast<std::size_t>(r.integer_or(
+        "prescreen_points", static_cast<long long>(p.cmaes.prescreen_points), [](long long v) { return v >= 10 && v <= 1000; },
+        "10 <= prescreen_points <= 1000"));
     p.minimax.initial_radius = r.number_or("trust_radius", p.minimax.initial_radius, [](double v) { return v > 1e-6 && v <= 0.5; },
                                            "1e-6 < trust_radius <= 0.5 (scaled units)");
     p.minimax.fd_step = r.number_or("fd_step", p.minimax.fd_step, [](double v) { return v > 0 && v <= 0.01; },

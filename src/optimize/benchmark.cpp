@@ -193,7 +193,7 @@ const std::vector<std::string> kPagmoMethods = {"pagmo-sga", "pagmo-de", "pagmo-
 // The default pipeline and its variants (pipeline.hpp); each differs from "pipeline" in one setting.
 const std::vector<std::string> kPipelineMethods = {"pipeline",      "pipeline-bobyqa", "pipeline-nopolish",
                                                    "pipeline-ga",   "pipeline-noga",    "pipeline-1polish", "cmaes-ipop",
-                                                   "pipeline-lambda10", "pipeline-snap"};
+                                                   "pipeline-lambda10", "pipeline-snap", "pipeline-prescreen"};
 }
 
 std::vector<std::string> benchmark_methods() {
@@ -365,6 +365,7 @@ PipelineOptions pipeline_variant(const std::string& method, const BenchSettings&
     if (method == "pipeline-1polish") p.polish_starts = 1;
     if (method == "pipeline-lambda10") p.cmaes.lambda = 0;  // CMA-ES's own 4 + 3 ln d (the earlier default)
     if (method == "pipeline-snap") p.bound_snap = 0.1;      // active-bound probe before each polish
+    if (method == "pipeline-prescreen") p.cmaes.prescreen_factor = 6;  // Kriging pre-selection of CMA-ES offspring
     if (method == "cmaes-ipop") p.ga_fraction = 0.0, p.polish = PolishKind::none, p.polish_fraction = 0.0;
     return p;
 }

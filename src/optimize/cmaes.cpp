@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "gearopt/common/error.hpp"
+#include "gearopt/optimize/kriging.hpp"
 #include "gearopt/optimize/random.hpp"
 
 namespace gearopt::opt {
@@ -66,6 +67,62 @@ std::vector<double> to_problem(const Bounds& b, const Eigen::VectorXd& u) {
     return x;
 }
 
+// Pre-selection (surrogate-assisted CMA-ES, lq-CMA-ES-like): each generation draws prescreen_factor x
+// lambda offspring, ranks them by the mean of an ordinary Kriging model of this run's latest exact
+// evaluations, and evaluates exactly only the lambda best ranked; the update uses those exact values
+// only. Until 2 d + 2 points exist, or if the fit fails, the first lambda drawn are kept (no screening).
+class Prescreen {
+public:
+    Prescreen(const Bounds& b, const CmaesOptions& o, std::size_t n) : model_(b, kriging_options(o)), o_(o), n_(n) {}
+    [[nodiscard]] bool active() const { return o_.prescreen_factor > 1 && y_.size() >= 2 * n_ + 2; }
+    void add(const std::vector<std::vector<double>>& pts, const std::vector<Evaluation>& es) {
+        for (std::size_t i = 0; i < es.size(); ++i)
+            if (es[i].ok) x_.push_back(pts[i]), y_.push_back(es[i].value);
+        if (x_.size() > o_.prescreen_points) {  // a local model: the latest points
+            const auto cut = static_cast<std::ptrdiff_t>(x_.size() - o_.prescreen_points);
+            x_.erase(x_.begin(), x_.begin() + cut);
+            y_.erase(y_.begin(), y_.begin() + cut);
+        }
+    }
+    // Keeps the `keep` best predicted of xs/pts (their order: best predicted first).
+    void select(std::vector<Eigen::VectorXd>& xs, std::vector<std::vector<double>>& pts, std::size_t keep, std::size_t g) {
+        Eigen::MatrixXd X(static_cast<Eigen::Index>(x_.size()), static_cast<Eigen::Index>(n_));
+        Eigen::VectorXd y(static_cast<Eigen::Index>(y_.size()));
+        for (std::size_t i = 0; i < x_.size(); ++i) {
+            for (std::size_t k = 0; k < n_; ++k) X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = x_[i][k];
+            y[static_cast<Eigen::Index>(i)] = y_[i];
+        }
+        std::vector<double> pred(pts.size());
+        try {
+            (void)model_.fit(X, y, !model_.fitted() || g % 5 == 0);
+            for (std::size_t i = 0; i < pts.size(); ++i) pred[i] = model_.predict(pts[i]).mean;
+        } catch (const std::exception&) {
+            xs.resize(keep), pts.resize(keep);
+            return;
+        }
+        std::vector<std::size_t> idx(pts.size());
+        std::iota(idx.begin(), idx.end(), std::size_t{0});
+        std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t c) { return pred[a] < pred[c]; });
+        std::vector<Eigen::VectorXd> xk;
+        std::vector<std::vector<double>> pk;
+        for (std::size_t i = 0; i < keep; ++i) xk.push_back(xs[idx[i]]), pk.push_back(pts[idx[i]]);
+        xs = std::move(xk), pts = std::move(pk);
+    }
+
+private:
+    static KrigingOptions kriging_options(const CmaesOptions& o) {
+        KrigingOptions k;
+        k.max_points = o.prescreen_points;
+        k.hyperparameter_points = std::min<std::size_t>(o.prescreen_points, 100);
+        return k;
+    }
+    KrigingModel model_;
+    const CmaesOptions& o_;
+    std::size_t n_;
+    std::vector<std::vector<double>> x_;
+    std::vector<double> y_;
+};
+
 // One CMA-ES run from mean m0 with step sigma; returns when it terminates or the budget is spent.
 void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Eigen::VectorXd m, double sigma,
              std::size_t lambda, std::size_t budget_end, Normal& normal) {
@@ -76,21 +133,25 @@ void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Ei
     Eigen::VectorXd D = Eigen::VectorXd::Ones(N), ps = Eigen::VectorXd::Zero(N), pc = ps;
     const std::size_t stall = o.stall_generations ? o.stall_generations
                                                   : 10 + static_cast<std::size_t>(std::ceil(30.0 * double(n) / double(lambda)));
+    Prescreen screen(b, o, n);
     double run_best = kInf;
     std::size_t since_improvement = 0;
     std::vector<double> gen_best;
     for (std::size_t g = 0; rec.evaluations() < budget_end; ++g) {
         const std::size_t count = std::min(lambda, budget_end - rec.evaluations());
-        std::vector<Eigen::VectorXd> xs(count);
-        std::vector<std::vector<double>> pts(count);
-        for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t drawn = screen.active() ? o.prescreen_factor * lambda : count;
+        std::vector<Eigen::VectorXd> xs(drawn);
+        std::vector<std::vector<double>> pts(drawn);
+        for (std::size_t i = 0; i < drawn; ++i) {
             Eigen::VectorXd z(N);
             for (Eigen::Index k = 0; k < N; ++k) z[k] = normal();
             xs[i] = m + sigma * (B * D.asDiagonal() * z);
             for (Eigen::Index k = 0; k < N; ++k) xs[i][k] = project(xs[i][k]);
             pts[i] = to_problem(b, xs[i]);
         }
+        if (drawn > count) screen.select(xs, pts, count, g);
         const std::vector<Evaluation> es = rec.evaluate_batch(pts, o.threads);
+        screen.add(pts, es);
         if (count < lambda) return;  // budget spent mid-generation
         std::vector<std::size_t> idx(lambda);
         std::iota(idx.begin(), idx.end(), std::size_t{0});
@@ -142,6 +203,8 @@ void CmaesOptions::validate(std::size_t dimension) const {
     require(ipop_factor >= 1.0 && ipop_factor <= 10.0, w, "ipop_factor", ipop_factor, "1 <= ipop_factor <= 10");
     require(tol_x > 0.0, w, "tol_x", tol_x, "tol_x > 0");
     require(tol_fun >= 0.0, w, "tol_fun", tol_fun, "tol_fun >= 0");
+    require(prescreen_factor >= 1 && prescreen_factor <= 100, w, "prescreen_factor", prescreen_factor, "1 <= prescreen_factor <= 100");
+    require(prescreen_points >= 10, w, "prescreen_points", prescreen_points, "prescreen_points >= 10");
     for (const auto& s : starts) require(s.size() == dimension, w, "starts[].size()", s.size(), "size == dimension");
 }
 

@@ -168,3 +168,21 @@ TEST_CASE("the active-bound probe moves a near-bound coordinate onto the face an
     o.bound_snap = 0.0;  // off: nothing evaluated
     CHECK(polish_designs(rec, o, 10) == 0);
 }
+
+TEST_CASE("CMA-ES with Kriging pre-selection: budget, sphere minimum, determinism across threads", "[known-optimum]") {
+    CmaesOptions o;
+    o.max_evaluations = 400;
+    o.seed = 5;
+    o.prescreen_factor = 6;
+    const Sphere sphere(4);
+    EvaluationRecorder a(sphere), b(sphere);
+    const CmaesResult r1 = run_cmaes(a, o);
+    CHECK(a.evaluations() == 400);  // only the pre-selected offspring are evaluated, and all count
+    CHECK(r1.best_value < 1e-6);
+    o.threads = 2;
+    const CmaesResult r2 = run_cmaes(b, o);
+    CHECK(r1.best_x == r2.best_x);
+    CHECK(r1.best_value == r2.best_value);
+    o.prescreen_factor = 0;
+    CHECK_THROWS(run_cmaes(sphere, o));
+}

@@ -32,6 +32,9 @@ struct CmaesOptions {
     double tol_fun = 1e-9;               ///< ... or its generation-best values span < tol_fun (relative)
     std::size_t stall_generations = 0;   ///< ... or its best has not improved for this many generations;
                                          ///< 0 = 10 + ceil(30 d / lambda) (Hansen's TolStagnation-like)
+    std::size_t prescreen_factor = 1;    ///< > 1: draw this many x lambda offspring, evaluate the lambda
+                                         ///< best by a Kriging model of the run's latest points; 1 = off
+    std::size_t prescreen_points = 120;  ///< training points of that model (the latest exact ones)
     std::uint64_t seed = 1;
     unsigned threads = 1;                ///< evaluation threads (0 = hardware); results do not depend on it
 
