@@ -83,6 +83,8 @@ TEST_CASE("invalid optimizer options are refused with field, value and rule", "[
         {"budget = 1000", "budget = 5", "optimizer.budget = 5"},
         {"seed = 1", "seed = 1\npolish_method = \"cobyla\"", "optimizer.polish_method = \"cobyla\""},
         {"seed = 1", "seed = 1\nga_fraction = 0.95", "optimizer.ga_fraction = 0.95"},
+        {"seed = 1", "seed = 1\nprescreen_factor = 0", "optimizer.prescreen_factor = 0"},
+        {"seed = 1", "seed = 1\nbound_snap = 0.5", "optimizer.bound_snap = 0.5"},
         {"seed = 1", "seed = 1\nsede = 2", "optimizer.sede"}};
     int k = 0;
     for (const auto& [from, to, expect] : cases) {
