@@ -249,14 +249,7 @@ CmaesResult run_cmaes(EvaluationRecorder& recorder, const CmaesOptions& options)
     res.evaluations = recorder.evaluations() - eval0;
     res.failures = recorder.failures() - fail0;
     // The recorder's best, earlier phases on the same recorder included (a pipeline's best so far).
-    if (std::isfinite(best) && !best_x.empty()) {
-        res.best_x = best_x;
-        res.best_value = best;
-        res.status = RunStatus::completed;
-    } else {
-        res.best_value = kInf;
-        res.status = RunStatus::no_feasible_point;
-    }
+    set_run_best(res, best_x, best);
     return res;
 }
 

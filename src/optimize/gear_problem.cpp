@@ -24,6 +24,7 @@ GearReliefProblem::GearReliefProblem(std::shared_ptr<const contact::MeshModel> m
     if (objective_ == GearObjective::harmonics && model_->positions().size() < 15)
         throw input_error("optimizer", "contact.positions", model_->positions().size(),
                           "the rule: the harmonic objective needs at least 15 positions (7 harmonics)");
+    if (objective_ == GearObjective::harmonics) dft_ = std::make_shared<const RealDft>(int(model_->positions().size()));
     const PairGeometry& g = model_->geometry();
     for (const RollAngles* ra : {&g.roll1, &g.roll2}) {
         bounds_.lower.insert(bounds_.lower.end(), {ra->pitch * kDegPerRad, 0.0, ra->sap * kDegPerRad, 0.0});
@@ -75,7 +76,7 @@ double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
     rq.mean = false;
     rq.peak_to_peak = false;
     rq.harmonic_objective = true;
-    return *contact::analyze_ste(e.ste_mm, e.total_load_N, rq).harmonic_objective_um;
+    return *contact::analyze_ste(e.ste_mm, e.total_load_N, rq, *dft_).harmonic_objective_um;
 }
 
 std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) const {

@@ -216,14 +216,7 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
     res.evaluations = st.evaluations;
     res.failures = st.failures;
     res.trace = recorder.trace();
-    if (st.best < kInf) {
-        res.best_x = st.best_x;
-        res.best_value = st.best;
-        res.status = RunStatus::completed;
-    } else {
-        res.best_value = kInf;
-        res.status = RunStatus::no_feasible_point;
-    }
+    set_run_best(res, st.best_x, st.best);
     return res;
 }
 

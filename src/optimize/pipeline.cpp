@@ -225,14 +225,7 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
     }
     res.evaluations = used();
     res.failures = rec.failures() - fail0;
-    if (rec.has_best()) {
-        res.best_x = rec.best_x();
-        res.best_value = rec.best_value();
-        res.status = RunStatus::completed;
-    } else {
-        res.best_value = kInf;
-        res.status = RunStatus::no_feasible_point;
-    }
+    set_run_best(res, rec.best_x(), rec.best_value());
     return res;
 }
 

@@ -164,14 +164,7 @@ PolishResult polish(EvaluationRecorder& recorder, std::span<const double> start,
     res.evaluations = ctx.evaluations;
     res.failures = ctx.failures;
     res.trace = recorder.trace();
-    if (ctx.best < kInf) {
-        res.best_x = ctx.best_x;
-        res.best_value = ctx.best;
-        res.status = RunStatus::completed;
-    } else {
-        res.best_value = kInf;
-        res.status = RunStatus::no_feasible_point;
-    }
+    set_run_best(res, ctx.best_x, ctx.best);
     return res;
 }
 

@@ -9,6 +9,8 @@
 // An evaluation whose load sharing does not converge is a failure (std::nullopt), never a number.
 #pragma once
 
+#include <gearopt/common/fourier.hpp>
+
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/optimize/problem.hpp>
 
@@ -58,6 +60,9 @@ private:
     GearObjective objective_;
     double torque_;
     Bounds bounds_;
+    /// The harmonic objective's transform, planned once for the model's N positions (planning per call
+    /// cost about 4.6 µs, several per cent of an evaluation); shared, so copies of the problem reuse it.
+    std::shared_ptr<const RealDft> dft_;
 };
 
 }  // namespace gearopt::opt

@@ -12,6 +12,10 @@
 //   results by index, so results (and the trace order) do not depend on the thread count.
 #pragma once
 
+#include <limits>
+
+#include <cmath>
+
 #include <chrono>
 #include <cstddef>
 #include <optional>
@@ -137,5 +141,19 @@ enum class RunStatus {
     no_feasible_point  ///< every exact evaluation failed; best_x is empty
 };
 [[nodiscard]] std::string to_string(RunStatus status);
+
+/// Ends a run's result (any result type with best_x, best_value and status): completed with the best point
+/// when one was evaluated (finite value), else no_feasible_point with value +inf and no point.
+template <class Result>
+void set_run_best(Result& r, const std::vector<double>& best_x, double best_value) {
+    if (std::isfinite(best_value) && !best_x.empty()) {
+        r.best_x = best_x;
+        r.best_value = best_value;
+        r.status = RunStatus::completed;
+    } else {
+        r.best_value = std::numeric_limits<double>::infinity();
+        r.status = RunStatus::no_feasible_point;
+    }
+}
 
 }  // namespace gearopt::opt
