@@ -1,9 +1,9 @@
 // The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, the relief and
 // geometry objects of result.json) and the reader of result.json files.
 //
-// Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header (about 25 000
-// preprocessed lines), so no public header under include/ includes it. src/app/ and tests/ reach this file
-// through their include path ${PROJECT_SOURCE_DIR}/src as "io/json_reports.hpp".
+// Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header, so no public header
+// under include/ includes it. src/app/ and tests/ reach this file through their include path
+// ${PROJECT_SOURCE_DIR}/src as "io/json_reports.hpp".
 #pragma once
 
 #include <gearopt/contact/ltca.hpp>

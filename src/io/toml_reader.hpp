@@ -1,9 +1,9 @@
 // Strict reading of one TOML table: every key must be consumed, so a misspelt key is an error
 // (a typo must not pass silently). Errors name the file, the key path, the value and the rule.
 //
-// Private to src/io/: toml++ is a heavy header (about 17 000 preprocessed lines), so only the .cpp files
-// that read TOML include it. The public io/config.hpp holds the parsed document behind an opaque
-// pointer (CaseConfig::document), defined here.
+// Private to src/io/: toml++ is a heavy header, so only the .cpp files that read TOML include it. The
+// public io/config.hpp holds the parsed document behind an opaque pointer (CaseConfig::document, a
+// TomlDocument, defined here).
 #pragma once
 
 #include <gearopt/common/error.hpp>
