@@ -97,10 +97,7 @@ TEST_CASE("gearopt dynamics: bad options and settings exit 2 and write nothing",
     test::TempDir tmp;
     const std::string cfg = cheap_config(tmp);
     const std::string dir = (tmp.path / "run").string();
-    struct Bad {
-        std::string args, message;
-    };
-    const std::vector<Bad> bad{
+    const std::vector<test::BadOption> bad{
         {"--from 2 --to 1", "--to = 1 violates the rule: to > from = 2"},
         {"--from 1.5 --to 1.5", "to > from"},
         {"--steps 1", "--steps = 1 violates"},
@@ -110,13 +107,7 @@ TEST_CASE("gearopt dynamics: bad options and settings exit 2 and write nothing",
         {"--lambda-per-m -1", "--lambda-per-m = -1 violates"},
         {"--compare " + (tmp.path / "missing.json").string(), "missing.json: file not found"},
     };
-    for (const auto& b : bad) {
-        std::string out;
-        INFO(b.args);
-        CHECK(test::run_gearopt("dynamics " + cfg + " " + b.args + " --out " + dir, out, tmp) == 2);
-        CHECK_THAT(out, Contains(b.message));
-        CHECK_FALSE(std::filesystem::exists(dir));
-    }
+    test::check_bad_options("dynamics", cfg, bad, tmp);
     // The [dynamics] section is read strictly.
     test::TempDir tmp2;
     std::string out;

@@ -65,10 +65,7 @@ TEST_CASE("gearopt harris: bad options exit 2 and write nothing", "[app][cli][in
     test::TempDir tmp;
     const std::string cfg = cheap_config(tmp);
     const std::string dir = (tmp.path / "run").string();
-    struct Bad {
-        std::string args, message;
-    };
-    const std::vector<Bad> bad{
+    const std::vector<test::BadOption> bad{
         {"--from 0", "--from = 0 violates the rule: from > 0"},
         {"--from -0.5", "--from = -0.5 violates"},
         {"--from 1.2 --to 1", "--to = 1 violates the rule: to >= from"},
@@ -78,13 +75,7 @@ TEST_CASE("gearopt harris: bad options exit 2 and write nothing", "[app][cli][in
         {"--compare " + (tmp.path / "missing.json").string(), "missing.json: file not found"},
         {"--relief " + tmp.write("r.toml", "[relief]\ntype = \"linear\"\n"), "relief.pinion"},
     };
-    for (const auto& b : bad) {
-        std::string out;
-        INFO(b.args);
-        CHECK(test::run_gearopt("harris " + cfg + " " + b.args + " --out " + dir, out, tmp) == 2);
-        CHECK_THAT(out, Contains(b.message));
-        CHECK_FALSE(std::filesystem::exists(dir));
-    }
+    test::check_bad_options("harris", cfg, bad, tmp);
     // A design torque of zero has no load range.
     std::string text = test::read_file(cfg);
     text.replace(text.find("torque_Nmm = 470000.0"), 21, "torque_Nmm = 0.0");

@@ -163,5 +163,24 @@ inline std::string load_error(const std::string& text) {
     return "";
 }
 
+/// A command line that must be refused: its arguments after the config and the text the message must hold.
+struct BadOption {
+    std::string args, message;
+};
+
+/// Runs `gearopt COMMAND CONFIG ARGS --out DIR` for each case: exit 2, the message named, nothing written.
+inline void check_bad_options(const std::string& command, const std::string& config, const std::vector<BadOption>& bad,
+                              const TempDir& tmp) {
+    const std::string dir = (tmp.path / "run").string();
+    for (const auto& b : bad) {
+        std::string out;
+        INFO(b.args);
+        CHECK(run_gearopt(command + " " + config + " " + b.args + " --out " + dir, out, tmp) == 2);
+        CHECK_THAT(out, Catch::Matchers::Contains(b.message));
+        CHECK_FALSE(std::filesystem::exists(dir));
+    }
+}
+
 }  // namespace gearopt::test
+
 
