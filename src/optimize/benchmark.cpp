@@ -13,6 +13,7 @@
 
 #include "gearopt/common/error.hpp"
 #include "gearopt/optimize/random.hpp"
+#include "gearopt/optimize/run.hpp"
 
 #ifdef GEAROPT_HAVE_PAGMO
 #include <pagmo/algorithm.hpp>
@@ -392,31 +393,33 @@ BenchRun run_method(const Problem& problem, const std::string& method, std::uint
     EvaluationRecorder recorder(problem);  // the run clock starts here
     if (method == "paper-ga" || method == "paper-ga+polish" || method == "surrogate-ga" ||
         method == "surrogate-ga+polish") {
-        GaResult r;
+        // The very call `gearopt optimize` makes (run.hpp), on this method's share of the budget.
+        OptimizeOptions o;
+        o.ga = settings.ga;
+        o.surrogate = settings.surrogate;
+        o.polish = with_polish;
+        o.polish_options = settings.polish;
+        o.total_budget = budget;  // the polish gets what the GA leaves
+        o.certify = false;        // the benchmark scores the recorder's trace, not a re-evaluation
+        o.seed = seed;
+        o.threads = settings.threads;
         if (method.starts_with("paper-ga")) {
-            GaOptions o = settings.ga;
-            o.n_iter = ga_iterations(main_budget, o.n_pop, method);
-            o.seed = seed;
-            o.threads = settings.threads;
-            o.on_generation = nullptr;
-            run.generations = o.n_iter;
-            r = run_ga(recorder, o);
-        } else {
-            SurrogateGaOptions o = settings.surrogate;
-            o.ga.n_iter = surrogate_iterations(main_budget, o, method);
-            o.ga.seed = seed;
-            o.ga.threads = settings.threads;
-            o.ga.on_generation = nullptr;
+            o.strategy = OptimizeStrategy::ga;
+            o.ga.n_iter = ga_iterations(main_budget, o.ga.n_pop, method);
             run.generations = o.ga.n_iter;
-            r = run_surrogate_ga(recorder, o);
+        } else {
+            o.strategy = OptimizeStrategy::surrogate;
+            o.surrogate.ga.n_iter = surrogate_iterations(main_budget, o.surrogate, method);
+            run.generations = o.surrogate.ga.n_iter;
         }
-        if (with_polish && !r.best_x.empty() && recorder.evaluations() < budget) {
-            PolishOptions p = settings.polish;
-            p.max_evaluations = budget - recorder.evaluations();
-            (void)polish(recorder, r.best_x, p);
-        }
+        o.ga.on_generation = o.surrogate.ga.on_generation = nullptr;
+        (void)optimize(recorder, o);
     } else if (std::find(kPipelineMethods.begin(), kPipelineMethods.end(), method) != kPipelineMethods.end()) {
-        (void)run_pipeline(recorder, pipeline_variant(method, settings, seed, budget));
+        OptimizeOptions o;
+        o.strategy = OptimizeStrategy::pipeline;
+        o.pipeline = pipeline_variant(method, settings, seed, budget);
+        o.certify = false;
+        (void)optimize(recorder, o);
 #ifdef GEAROPT_HAVE_PAGMO
     } else if (std::find(kPagmoMethods.begin(), kPagmoMethods.end(), method) != kPagmoMethods.end()) {
         run_pagmo(recorder, method, seed, budget);
