@@ -163,6 +163,164 @@ KrigingModel::KrigingModel(Bounds bounds, KrigingOptions options) : bounds_(std:
 
 double KrigingModel::to_objective(double v) const { return options_.log_transform ? std::exp(v) : v; }
 
+namespace {
+// Training data of one fit: the capped, scaled (to [0,1]^d) rows without near-duplicates, in model space.
+struct KrigingTrainingSet {
+    Eigen::MatrixXd Xs;  // #n x d
+    Eigen::VectorXd ys;  // #n
+};
+
+// Cap, then scale to [0,1]^d and remove (near-)duplicates, first occurrence kept.
+KrigingTrainingSet kriging_training_set(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Bounds& bounds,
+                                        const KrigingOptions& options) {
+    const Eigen::Index d = X.cols();
+    const std::vector<double> yv(y.data(), y.data() + y.size());
+    const std::vector<std::size_t> rows = select_training_points(yv, options.max_points);
+    Eigen::MatrixXd S(static_cast<Eigen::Index>(rows.size()), d);
+    for (std::size_t r = 0; r < rows.size(); ++r)
+        for (Eigen::Index k = 0; k < d; ++k)
+            S(static_cast<Eigen::Index>(r), k) =
+                (X(static_cast<Eigen::Index>(rows[r]), k) - bounds.lower[k]) / (bounds.upper[k] - bounds.lower[k]);
+    std::vector<Eigen::Index> keep_rows;
+    for (Eigen::Index r = 0; r < S.rows(); ++r) {
+        bool dup = false;
+        for (Eigen::Index q : keep_rows)
+            if ((S.row(r) - S.row(q)).cwiseAbs().maxCoeff() <= options.duplicate_tolerance) {
+                dup = true;
+                break;
+            }
+        if (!dup) keep_rows.push_back(r);
+    }
+    const Eigen::Index n = static_cast<Eigen::Index>(keep_rows.size());
+    if (n < 2) throw NumericalError("KrigingModel::fit: fewer than 2 distinct training points");
+    KrigingTrainingSet t{Eigen::MatrixXd(n, d), Eigen::VectorXd(n)};
+    for (Eigen::Index i = 0; i < n; ++i) {
+        t.Xs.row(i) = S.row(keep_rows[static_cast<std::size_t>(i)]);
+        const double v = y(static_cast<Eigen::Index>(rows[static_cast<std::size_t>(keep_rows[static_cast<std::size_t>(i)])]));
+        t.ys(i) = options.log_transform ? std::log(v) : v;
+    }
+    return t;
+}
+
+// Log length-scale box relative to the data range per dimension.
+void kriging_length_scale_box(const Eigen::MatrixXd& Xs, const KrigingOptions& options, Eigen::VectorXd& lo,
+                              Eigen::VectorXd& hi) {
+    const Eigen::Index d = Xs.cols();
+    lo.resize(d);
+    hi.resize(d);
+    for (Eigen::Index k = 0; k < d; ++k) {
+        double range = Xs.col(k).maxCoeff() - Xs.col(k).minCoeff();
+        if (!(range > 1e-12)) range = 1.0;
+        lo(k) = std::log(options.length_scale_min_factor * range);
+        hi(k) = std::log(options.length_scale_max_factor * range);
+    }
+}
+
+// State the NLopt callback shares with kriging_maximise_likelihood.
+struct KrigingLikelihoodCtx {
+    const Eigen::MatrixXd* X;
+    const Eigen::VectorXd* y;
+    Correlation c;
+    double nugget, max_nugget;
+    double* best_J;
+    Eigen::VectorXd* best_psi;
+    std::size_t* evals;
+};
+
+double kriging_likelihood_callback(unsigned dim, const double* p, double* grad, void* data) {
+    auto* cx = static_cast<KrigingLikelihoodCtx*>(data);
+    ++*cx->evals;
+    const Eigen::VectorXd psi = Eigen::Map<const Eigen::VectorXd>(p, dim);
+    Eigen::VectorXd g;
+    for (double nug = cx->nugget; nug <= cx->max_nugget * 1.0000001; nug *= 10.0) {
+        const std::optional<double> J = kriging_objective(*cx->X, *cx->y, cx->c, psi, nug, grad ? &g : nullptr);
+        if (!J) continue;
+        if (grad) std::copy(g.data(), g.data() + dim, grad);
+        if (*J < *cx->best_J) {
+            *cx->best_J = *J;
+            *cx->best_psi = psi;
+        }
+        return *J;
+    }
+    if (grad) std::fill(grad, grad + dim, 0.0);
+    return 1e300;  // not positive definite even at max nugget: a wall the optimizer avoids
+}
+
+// Maximum likelihood over log length scales on evenly spaced rows (bounded cost), nugget escalated
+// locally if needed; multistart from `start` (warm start or box centre) plus `extra` random
+// log-uniform starts. Fills the likelihood fields of rep and returns the best psi.
+Eigen::VectorXd kriging_maximise_likelihood(const KrigingTrainingSet& t, const Eigen::VectorXd& lo,
+                                            const Eigen::VectorXd& hi, const Eigen::VectorXd& start,
+                                            std::size_t extra, std::uint64_t seed, const KrigingOptions& options,
+                                            KrigingFitReport& rep) {
+    const Eigen::Index n = t.Xs.rows(), d = t.Xs.cols();
+    const Eigen::Index m = std::min<Eigen::Index>(n, static_cast<Eigen::Index>(options.hyperparameter_points));
+    Eigen::MatrixXd Xm(m, d);
+    Eigen::VectorXd ym(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+        const Eigen::Index src = (i * n) / m;
+        Xm.row(i) = t.Xs.row(src);
+        ym(i) = t.ys(src);
+    }
+    rep.hyperparameter_points = static_cast<std::size_t>(m);
+    double best_J = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_psi = start;
+    std::size_t evaluations = 0;
+    KrigingLikelihoodCtx ctx{&Xm, &ym, options.correlation, options.initial_nugget, options.max_nugget,
+                             &best_J, &best_psi, &evaluations};
+    std::vector<Eigen::VectorXd> starts;
+    starts.push_back(start);
+    Rng rng(seed);
+    for (std::size_t s = 0; s < extra; ++s) {
+        Eigen::VectorXd p(d);
+        for (Eigen::Index k = 0; k < d; ++k) p(k) = lo(k) + (hi(k) - lo(k)) * rng.uniform();
+        starts.push_back(p);
+    }
+    std::string stop = "not run";
+    for (const Eigen::VectorXd& s0 : starts) {
+        nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(d));
+        opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + d));
+        opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + d));
+        opt.set_min_objective(kriging_likelihood_callback, &ctx);
+        opt.set_maxeval(static_cast<int>(options.max_likelihood_evaluations));
+        opt.set_ftol_rel(1e-6);
+        std::vector<double> x(s0.data(), s0.data() + d);
+        double f = 0.0;
+        const double before = best_J;
+        std::string this_stop;
+        try {
+            this_stop = nlopt_result_text(opt.optimize(x, f));
+        } catch (const nlopt::roundoff_limited&) {
+            this_stop = "roundoff limited";  // normal near a flat optimum; own best kept
+        } catch (const std::runtime_error& e) {
+            this_stop = std::string("failure: ") + e.what();
+        }
+        if (best_J < before) stop = this_stop;
+    }
+    if (!std::isfinite(best_J))
+        throw NumericalError("KrigingModel::fit: correlation matrix not positive definite at any length scale tried");
+    rep.objective = best_J;
+    rep.likelihood_evaluations = evaluations;
+    rep.optimizer_stop = stop;
+    rep.hyperparameters_optimised = true;
+    return best_psi;
+}
+
+// Final factorisation on all kept points, nugget x10 until Cholesky and rcond are acceptable; returns the nugget.
+double kriging_factorise(const Eigen::MatrixXd& Xs, const Eigen::VectorXd& log_length, const KrigingOptions& options,
+                         Eigen::LLT<Eigen::MatrixXd>& llt) {
+    const Eigen::VectorXd inv_l = (-log_length.array()).exp();
+    double nugget = options.initial_nugget;
+    for (;; nugget *= 10.0) {
+        if (nugget > options.max_nugget * 1.0000001)
+            throw NumericalError("KrigingModel::fit: nugget would exceed max_nugget = " + std::to_string(options.max_nugget));
+        llt.compute(correlation_matrix(Xs, options.correlation, inv_l, nugget));
+        if (llt.info() == Eigen::Success && llt.rcond() >= options.min_rcond) break;
+    }
+    return nugget;
+}
+}  // namespace
+
 const KrigingFitReport& KrigingModel::fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool optimise) {
     const auto t0 = std::chrono::steady_clock::now();
     const Eigen::Index d = static_cast<Eigen::Index>(bounds_.lower.size());
@@ -176,146 +334,29 @@ const KrigingFitReport& KrigingModel::fit(const Eigen::MatrixXd& X, const Eigen:
 
     KrigingFitReport rep;
     rep.points_given = static_cast<std::size_t>(X.rows());
-    // Cap, then scale to [0,1]^d and remove (near-)duplicates, first occurrence kept.
-    const std::vector<double> yv(y.data(), y.data() + y.size());
-    const std::vector<std::size_t> rows = select_training_points(yv, options_.max_points);
-    Eigen::MatrixXd S(static_cast<Eigen::Index>(rows.size()), d);
-    for (std::size_t r = 0; r < rows.size(); ++r)
-        for (Eigen::Index k = 0; k < d; ++k)
-            S(static_cast<Eigen::Index>(r), k) =
-                (X(static_cast<Eigen::Index>(rows[r]), k) - bounds_.lower[k]) / (bounds_.upper[k] - bounds_.lower[k]);
-    std::vector<Eigen::Index> keep_rows;
-    for (Eigen::Index r = 0; r < S.rows(); ++r) {
-        bool dup = false;
-        for (Eigen::Index q : keep_rows)
-            if ((S.row(r) - S.row(q)).cwiseAbs().maxCoeff() <= options_.duplicate_tolerance) {
-                dup = true;
-                break;
-            }
-        if (!dup) keep_rows.push_back(r);
-    }
-    const Eigen::Index n = static_cast<Eigen::Index>(keep_rows.size());
-    if (n < 2) throw NumericalError("KrigingModel::fit: fewer than 2 distinct training points");
-    Eigen::MatrixXd Xs(n, d);
-    Eigen::VectorXd ys(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-        Xs.row(i) = S.row(keep_rows[static_cast<std::size_t>(i)]);
-        const double v = y(static_cast<Eigen::Index>(rows[static_cast<std::size_t>(keep_rows[static_cast<std::size_t>(i)])]));
-        ys(i) = options_.log_transform ? std::log(v) : v;
-    }
-    rep.points_used = static_cast<std::size_t>(n);
-
-    // Length-scale bounds relative to the data range per dimension.
-    Eigen::VectorXd lo(d), hi(d);
-    for (Eigen::Index k = 0; k < d; ++k) {
-        double range = Xs.col(k).maxCoeff() - Xs.col(k).minCoeff();
-        if (!(range > 1e-12)) range = 1.0;
-        lo(k) = std::log(options_.length_scale_min_factor * range);
-        hi(k) = std::log(options_.length_scale_max_factor * range);
-    }
+    KrigingTrainingSet t = kriging_training_set(X, y, bounds_, options_);
+    rep.points_used = static_cast<std::size_t>(t.Xs.rows());
+    Eigen::VectorXd lo, hi;
+    kriging_length_scale_box(t.Xs, options_, lo, hi);
 
     const bool first = log_length_.size() != d;
     if (optimise || first) {
-        // Likelihood on evenly spaced rows (bounded cost), nugget escalated locally if needed.
-        const Eigen::Index m = std::min<Eigen::Index>(n, static_cast<Eigen::Index>(options_.hyperparameter_points));
-        Eigen::MatrixXd Xm(m, d);
-        Eigen::VectorXd ym(m);
-        for (Eigen::Index i = 0; i < m; ++i) {
-            const Eigen::Index src = (i * n) / m;
-            Xm.row(i) = Xs.row(src);
-            ym(i) = ys(src);
-        }
-        rep.hyperparameter_points = static_cast<std::size_t>(m);
-        double best_J = std::numeric_limits<double>::infinity();
-        Eigen::VectorXd best_psi = first ? Eigen::VectorXd((lo + hi) / 2.0) : log_length_;
-        std::size_t evaluations = 0;
-        struct Ctx {
-            const Eigen::MatrixXd* X;
-            const Eigen::VectorXd* y;
-            Correlation c;
-            double nugget, max_nugget;
-            double* best_J;
-            Eigen::VectorXd* best_psi;
-            std::size_t* evals;
-        } ctx{&Xm, &ym, options_.correlation, options_.initial_nugget, options_.max_nugget, &best_J, &best_psi, &evaluations};
-        auto objective = [](unsigned dim, const double* p, double* grad, void* data) -> double {
-            auto* cx = static_cast<Ctx*>(data);
-            ++*cx->evals;
-            const Eigen::VectorXd psi = Eigen::Map<const Eigen::VectorXd>(p, dim);
-            Eigen::VectorXd g;
-            for (double nug = cx->nugget; nug <= cx->max_nugget * 1.0000001; nug *= 10.0) {
-                const std::optional<double> J = kriging_objective(*cx->X, *cx->y, cx->c, psi, nug, grad ? &g : nullptr);
-                if (!J) continue;
-                if (grad) std::copy(g.data(), g.data() + dim, grad);
-                if (*J < *cx->best_J) {
-                    *cx->best_J = *J;
-                    *cx->best_psi = psi;
-                }
-                return *J;
-            }
-            if (grad) std::fill(grad, grad + dim, 0.0);
-            return 1e300;  // not positive definite even at max nugget: a wall the optimizer avoids
-        };
-        // Starts: the warm start (or the box centre in log space), then random log-uniform ones.
-        std::vector<Eigen::VectorXd> starts;
-        starts.push_back(first ? Eigen::VectorXd((lo + hi) / 2.0) : Eigen::VectorXd(log_length_.cwiseMax(lo).cwiseMin(hi)));
-        Rng rng(options_.seed + 7919 * fits_);
-        const std::size_t extra = first ? options_.multistart : options_.warm_restarts;
-        for (std::size_t s = 0; s < extra; ++s) {
-            Eigen::VectorXd p(d);
-            for (Eigen::Index k = 0; k < d; ++k) p(k) = lo(k) + (hi(k) - lo(k)) * rng.uniform();
-            starts.push_back(p);
-        }
-        std::string stop = "not run";
-        for (const Eigen::VectorXd& s0 : starts) {
-            nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(d));
-            opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + d));
-            opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + d));
-            opt.set_min_objective(objective, &ctx);
-            opt.set_maxeval(static_cast<int>(options_.max_likelihood_evaluations));
-            opt.set_ftol_rel(1e-6);
-            std::vector<double> x(s0.data(), s0.data() + d);
-            double f = 0.0;
-            const double before = best_J;
-            std::string this_stop;
-            try {
-                this_stop = nlopt_result_text(opt.optimize(x, f));
-            } catch (const nlopt::roundoff_limited&) {
-                this_stop = "roundoff limited";  // normal near a flat optimum; own best kept
-            } catch (const std::runtime_error& e) {
-                this_stop = std::string("failure: ") + e.what();
-            }
-            if (best_J < before) stop = this_stop;
-        }
-        if (!std::isfinite(best_J))
-            throw NumericalError("KrigingModel::fit: correlation matrix not positive definite at any length scale tried");
-        log_length_ = best_psi;
-        rep.objective = best_J;
-        rep.likelihood_evaluations = evaluations;
-        rep.optimizer_stop = stop;
-        rep.hyperparameters_optimised = true;
+        const Eigen::VectorXd start =
+            first ? Eigen::VectorXd((lo + hi) / 2.0) : Eigen::VectorXd(log_length_.cwiseMax(lo).cwiseMin(hi));
+        log_length_ = kriging_maximise_likelihood(t, lo, hi, start, first ? options_.multistart : options_.warm_restarts,
+                                                  options_.seed + 7919 * fits_, options_, rep);
     } else {
         log_length_ = log_length_.cwiseMax(lo).cwiseMin(hi);
         rep.optimizer_stop = "kept previous length scales";
     }
-
-    // Final factorisation on all kept points, nugget x10 until Cholesky and rcond are acceptable.
-    const Eigen::VectorXd inv_l = (-log_length_.array()).exp();
-    double nugget = options_.initial_nugget;
-    for (;; nugget *= 10.0) {
-        if (nugget > options_.max_nugget * 1.0000001)
-            throw NumericalError("KrigingModel::fit: nugget would exceed max_nugget = " + std::to_string(options_.max_nugget));
-        llt_.compute(correlation_matrix(Xs, options_.correlation, inv_l, nugget));
-        if (llt_.info() == Eigen::Success && llt_.rcond() >= options_.min_rcond) break;
-    }
-    const GlsFit g = gls(llt_, ys);
+    rep.nugget = kriging_factorise(t.Xs, log_length_, options_, llt_);
+    const GlsFit g = gls(llt_, t.ys);
     beta_ = g.beta;
     sigma2_ = g.sigma2;
     alpha_ = g.alpha;
     rinv_one_ = g.rinv_one;
     one_rinv_one_ = g.one_rinv_one;
-    Xs_ = std::move(Xs);
-    rep.nugget = nugget;
+    Xs_ = std::move(t.Xs);
     rep.length_scales.assign(log_length_.size(), 0.0);
     for (Eigen::Index k = 0; k < d; ++k) rep.length_scales[static_cast<std::size_t>(k)] = std::exp(log_length_(k));
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
