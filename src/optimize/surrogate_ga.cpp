@@ -65,6 +65,109 @@ GaResult run_surrogate_ga(const Problem& problem, const SurrogateGaOptions& opti
     return run_surrogate_ga(recorder, options);
 }
 
+namespace {
+// Every successful exact evaluation, chronological: the Kriging training data.
+struct SurrogateTrainingData {
+    std::vector<std::vector<double>> x;
+    std::vector<double> y;
+    void add(const BinaryEncoding& encoding, bool log_transform, const std::vector<Genome>& genomes,
+             const std::vector<Evaluation>& es) {
+        for (std::size_t i = 0; i < genomes.size(); ++i)
+            if (es[i].ok && !(log_transform && es[i].value <= 0.0)) {
+                x.push_back(encoding.decode(genomes[i]));
+                y.push_back(es[i].value);
+            }
+    }
+};
+
+// Step 1: model of all exact data (capped inside fit). False if it cannot be fitted this generation.
+bool surrogate_fit_model(KrigingModel& model, const SurrogateTrainingData& train, std::size_t d,
+                         SurrogateDiagnostics& diag) {
+    if (train.y.size() < 2) return false;
+    Eigen::MatrixXd X(static_cast<Eigen::Index>(train.y.size()), static_cast<Eigen::Index>(d));
+    for (std::size_t i = 0; i < train.y.size(); ++i)
+        for (std::size_t k = 0; k < d; ++k) X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = train.x[i][k];
+    const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(train.y.data(), static_cast<Eigen::Index>(train.y.size()));
+    try {
+        const KrigingFitReport& rep = model.fit(X, y, diag.hyperparameters_refit);
+        diag.training_points = rep.points_used;
+        diag.fit_seconds = rep.seconds;
+        return true;
+    } catch (const NumericalError&) {
+        return false;  // rank the pool in breeding order this generation
+    }
+}
+
+// Step 2: novel, distinct candidates bred by the GA operators from the (exact) population.
+std::vector<Genome> surrogate_breed_pool(const std::vector<Genome>& pop, const std::vector<Evaluation>& evals,
+                                         const SurrogateGaOptions& options, const detail::GenomeEvaluator& evaluator,
+                                         Rng& rng) {
+    std::vector<Genome> pool;
+    std::set<Genome, detail::GenomeLess> in_pool;
+    for (int round = 0; round < 50 && pool.size() < options.pool_size; ++round)
+        for (Genome& g : breed(pop, evals, options.ga, rng)) {
+            if (pool.size() == options.pool_size) break;
+            if (evaluator.known(g) || in_pool.count(g)) continue;
+            in_pool.insert(g);
+            pool.push_back(std::move(g));
+        }
+    return pool;
+}
+
+// Step 3: the best k of the pool by the infill criterion (breeding order without a model), with
+// their predictions in objective units.
+void surrogate_choose(const std::vector<Genome>& pool, const KrigingModel& model, bool model_ok,
+                      const BinaryEncoding& encoding, const SurrogateGaOptions& options, std::vector<Genome>& chosen,
+                      std::vector<double>& chosen_pred) {
+    std::vector<double> score(pool.size(), 0.0), predicted(pool.size(), 0.0);
+    if (model_ok)
+        for (std::size_t i = 0; i < pool.size(); ++i) {
+            const KrigingPrediction p = model.predict(encoding.decode(pool[i]));
+            predicted[i] = model.to_objective(p.mean);
+            score[i] = options.infill == Infill::mean ? p.mean : p.mean - options.kappa * std::sqrt(p.variance);
+        }
+    std::vector<std::size_t> rank(pool.size());
+    std::iota(rank.begin(), rank.end(), std::size_t{0});
+    std::stable_sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
+    for (std::size_t i = 0; i < std::min(options.exact_per_generation, rank.size()); ++i) {
+        chosen.push_back(pool[rank[i]]);
+        chosen_pred.push_back(predicted[rank[i]]);
+    }
+}
+
+// Step 4: surrogate error on the exact re-evaluations.
+void surrogate_error(const std::vector<double>& chosen_pred, const std::vector<Evaluation>& chosen_evals,
+                     SurrogateDiagnostics& diag) {
+    std::vector<double> pr, ex;
+    for (std::size_t i = 0; i < chosen_pred.size(); ++i)
+        if (chosen_evals[i].ok) {
+            pr.push_back(chosen_pred[i]);
+            ex.push_back(chosen_evals[i].value);
+        }
+    diag.compared = pr.size();
+    double s2 = 0.0;
+    for (std::size_t i = 0; i < pr.size(); ++i) s2 += (pr[i] - ex[i]) * (pr[i] - ex[i]);
+    diag.rmse = pr.empty() ? 0.0 : std::sqrt(s2 / static_cast<double>(pr.size()));
+    diag.spearman = spearman_correlation(pr, ex);
+}
+
+// Step 5: steady-state replacement: the exact children replace the worst members (k < n_pop, so the
+// best old member, the elite, always survives).
+void surrogate_replace(std::vector<Genome>& pop, std::vector<Evaluation>& evals, const std::vector<Genome>& chosen,
+                       const std::vector<Evaluation>& chosen_evals) {
+    const std::size_t n_pop = pop.size();
+    std::vector<std::size_t> by_quality(n_pop);
+    std::iota(by_quality.begin(), by_quality.end(), std::size_t{0});
+    std::stable_sort(by_quality.begin(), by_quality.end(),
+                     [&](std::size_t a, std::size_t b) { return better(evals[a], evals[b]); });
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+        const std::size_t slot = by_quality[n_pop - 1 - i];
+        pop[slot] = chosen[i];
+        evals[slot] = chosen_evals[i];
+    }
+}
+}  // namespace
+
 GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions& options) {
     const Problem& problem = recorder.problem();
     validate_problem(problem);
@@ -73,27 +176,18 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions
     const Bounds bounds = problem.bounds();
     const BinaryEncoding encoding = BinaryEncoding::from_options(bounds, options.ga);
     const std::size_t eval0 = recorder.evaluations(), fail0 = recorder.failures();
-    const std::size_t n_pop = options.ga.n_pop, k_exact = options.exact_per_generation;
+    const std::size_t n_pop = options.ga.n_pop;
     Rng rng(options.ga.seed);
     detail::GenomeEvaluator evaluator(encoding, recorder, true, options.ga.threads);
     detail::PerformanceTracker tracker;
-
-    // Training data: every successful exact evaluation, chronological.
-    std::vector<std::vector<double>> train_x;
-    std::vector<double> train_y;
-    auto add_training = [&](const std::vector<Genome>& genomes, const std::vector<Evaluation>& es) {
-        for (std::size_t i = 0; i < genomes.size(); ++i)
-            if (es[i].ok && !(options.kriging.log_transform && es[i].value <= 0.0)) {
-                train_x.push_back(encoding.decode(genomes[i]));
-                train_y.push_back(es[i].value);
-            }
-    };
+    SurrogateTrainingData train;
+    const bool log_transform = options.kriging.log_transform;
 
     GaResult result;
     // Initial design: random strings, exact; the best n_pop form the population.
     std::vector<Genome> design = detail::random_population(options.initial_design_size, encoding.total_bits(), rng);
     std::vector<Evaluation> design_evals = evaluator.evaluate(design);
-    add_training(design, design_evals);
+    train.add(encoding, log_transform, design, design_evals);
     std::vector<std::size_t> order(design.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(),
@@ -111,78 +205,18 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions
     KrigingModel model(bounds, options.kriging);
     for (std::size_t gen = 1; gen <= options.ga.n_iter; ++gen) {
         SurrogateDiagnostics diag;
-        // 1. Model of all exact data (capped inside fit); length scales every refit_period generations.
+        // Length scales every refit_period generations.
         diag.hyperparameters_refit = (gen - 1) % options.refit_period == 0;
-        bool model_ok = false;
-        if (train_y.size() >= 2) {
-            Eigen::MatrixXd X(static_cast<Eigen::Index>(train_y.size()), static_cast<Eigen::Index>(d));
-            for (std::size_t i = 0; i < train_y.size(); ++i)
-                for (std::size_t k = 0; k < d; ++k) X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = train_x[i][k];
-            const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(train_y.data(), static_cast<Eigen::Index>(train_y.size()));
-            try {
-                const KrigingFitReport& rep = model.fit(X, y, diag.hyperparameters_refit);
-                diag.training_points = rep.points_used;
-                diag.fit_seconds = rep.seconds;
-                model_ok = true;
-            } catch (const NumericalError&) {
-                model_ok = false;  // rank the pool in breeding order this generation
-            }
-        }
-        // 2. Pool: novel, distinct candidates bred by the GA operators from the (exact) population.
-        std::vector<Genome> pool;
-        std::set<Genome, detail::GenomeLess> in_pool;
-        for (int round = 0; round < 50 && pool.size() < options.pool_size; ++round)
-            for (Genome& g : breed(pop, evals, options.ga, rng)) {
-                if (pool.size() == options.pool_size) break;
-                if (evaluator.known(g) || in_pool.count(g)) continue;
-                in_pool.insert(g);
-                pool.push_back(std::move(g));
-            }
+        const bool model_ok = surrogate_fit_model(model, train, d, diag);
+        const std::vector<Genome> pool = surrogate_breed_pool(pop, evals, options, evaluator, rng);
         diag.novel_candidates = pool.size();
-        // 3. Rank by the infill criterion; the best k are evaluated exactly.
-        std::vector<double> score(pool.size(), 0.0), predicted(pool.size(), 0.0);
-        if (model_ok)
-            for (std::size_t i = 0; i < pool.size(); ++i) {
-                const KrigingPrediction p = model.predict(encoding.decode(pool[i]));
-                predicted[i] = model.to_objective(p.mean);
-                score[i] = options.infill == Infill::mean ? p.mean : p.mean - options.kappa * std::sqrt(p.variance);
-            }
-        std::vector<std::size_t> rank(pool.size());
-        std::iota(rank.begin(), rank.end(), std::size_t{0});
-        std::stable_sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
         std::vector<Genome> chosen;
         std::vector<double> chosen_pred;
-        for (std::size_t i = 0; i < std::min(k_exact, rank.size()); ++i) {
-            chosen.push_back(pool[rank[i]]);
-            chosen_pred.push_back(predicted[rank[i]]);
-        }
+        surrogate_choose(pool, model, model_ok, encoding, options, chosen, chosen_pred);
         const std::vector<Evaluation> chosen_evals = evaluator.evaluate(chosen);
-        add_training(chosen, chosen_evals);
-        // 4. Surrogate error on the exact re-evaluations.
-        if (model_ok) {
-            std::vector<double> pr, ex;
-            for (std::size_t i = 0; i < chosen.size(); ++i)
-                if (chosen_evals[i].ok) {
-                    pr.push_back(chosen_pred[i]);
-                    ex.push_back(chosen_evals[i].value);
-                }
-            diag.compared = pr.size();
-            double s2 = 0.0;
-            for (std::size_t i = 0; i < pr.size(); ++i) s2 += (pr[i] - ex[i]) * (pr[i] - ex[i]);
-            diag.rmse = pr.empty() ? 0.0 : std::sqrt(s2 / static_cast<double>(pr.size()));
-            diag.spearman = spearman_correlation(pr, ex);
-        }
-        // 5. Steady-state replacement: the exact children replace the worst members (k < n_pop, so
-        //    the best old member, the elite, always survives).
-        std::vector<std::size_t> by_quality(n_pop);
-        std::iota(by_quality.begin(), by_quality.end(), std::size_t{0});
-        std::stable_sort(by_quality.begin(), by_quality.end(),
-                         [&](std::size_t a, std::size_t b) { return better(evals[a], evals[b]); });
-        for (std::size_t i = 0; i < chosen.size(); ++i) {
-            const std::size_t slot = by_quality[n_pop - 1 - i];
-            pop[slot] = chosen[i];
-            evals[slot] = chosen_evals[i];
-        }
+        train.add(encoding, log_transform, chosen, chosen_evals);
+        if (model_ok) surrogate_error(chosen_pred, chosen_evals, diag);
+        surrogate_replace(pop, evals, chosen, chosen_evals);
         tracker.add(evals);
         GenerationRecord rec = detail::make_record(gen, evals, tracker, recorder, eval0, fail0);
         rec.surrogate = diag;
