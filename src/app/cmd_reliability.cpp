@@ -108,40 +108,9 @@ void write_plots(const io::OutputDir& out, const reliability::ReliabilityStudy& 
     io::write_plot(out.file("sensitivity"), sp);
 }
 
-int run_reliability(const ReliabilityOptions& o) {
-    reliability::ReliabilitySettings rs;
-    rs.tolerance = {o.tol_mag_um, o.tol_roll_deg, o.within};
-    const std::string where = "gearopt reliability";
-    require(o.samples >= 2, where, "--samples", o.samples, "the rule: samples >= 2 (a standard deviation needs two samples)");
-    require(o.seed >= 0, where, "--seed", o.seed, "the rule: seed >= 0");
-    require(o.threads >= 0 && o.threads <= 256, where, "--threads", o.threads, "the rule: 0 <= threads <= 256");
-    rs.samples = static_cast<std::size_t>(o.samples);
-    rs.seed = static_cast<std::uint64_t>(o.seed);
-    rs.threads = static_cast<unsigned>(o.threads);
-    rs.validate(where);
-
-    const nlohmann::json result = io::read_json_file(o.result);
-    std::string config = o.config ? *o.config : "";
-    if (!o.config) {
-        if (!result.is_object() || !result.contains("config") || !result["config"].is_string())
-            throw InputError(o.result + ": config is missing (not a result.json of gearopt optimize?); give --config");
-        config = result["config"].get<std::string>();
-    }
-    const io::Case c = io::load_case(config);
-    require_analysable(c.geometry, config);
-    const ReliefDesign nominal = io::load_relief_file(o.result, c.geometry, config);  // refuses another pair
-    const double torque = result.contains("torque_Nmm") && result["torque_Nmm"].is_number()
-                              ? result["torque_Nmm"].get<double>()
-                              : c.config.pair.torque_Nmm;
-    require(torque >= 0, o.result, "torque_Nmm", torque, "the rule: torque >= 0");
-    const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
-    print_warnings(c.geometry);
-    io::OutputDir out = open_output(o.out, "reliability");
-
-    const contact::MeshModelBuild build = build_model("reliability", c.geometry, es);
-    const opt::GearReliefProblem problem(build.model, nominal.shape, opt::GearObjective::peak_to_peak, torque);
-    const reliability::ReliabilityStudy st = reliability::run_reliability(problem, nominal, rs);
-
+// The console summary: settings, p-p statistics, Table 6 and the sensitivity table.
+void print_reliability_summary(const reliability::ReliabilitySettings& rs, const reliability::ReliabilityStudy& st,
+                               const nlohmann::json& result) {
     const auto& t = rs.tolerance;
     char b[400];
     std::snprintf(b, sizeof b,
@@ -173,7 +142,13 @@ int run_reliability(const ReliabilityOptions& o) {
     std::snprintf(b, sizeof b, "\n  most sensitive parameter: %s; %zu exact evaluations in %.2f s\n",
                   st.sensitivity[st.most_sensitive].parameter.c_str(), rs.samples + 18, st.seconds);
     std::cout << b;
+}
 
+// reliability.json.
+nlohmann::json reliability_json(const ReliabilityOptions& o, const std::string& config, const reliability::ReliabilitySettings& rs,
+                                const reliability::ReliabilityStudy& st, const io::Case& c, const ReliefDesign& nominal,
+                                double torque) {
+    const auto& t = rs.tolerance;
     nlohmann::json j;
     j["result"] = o.result;
     j["config"] = config;
@@ -214,8 +189,12 @@ int run_reliability(const ReliabilityOptions& o) {
     j["torque_Nmm"] = torque;
     j["wall_time_s"] = st.seconds;
     j["warnings"] = c.geometry.warnings;
-    io::write_text(out.file("reliability.json"), j.dump(2) + "\n");
+    return j;
 
+}
+
+// samples.csv: the errors, the perturbed parameters and the p-p of every sample.
+std::string samples_csv(const reliability::ReliabilityStudy& st) {
     const auto& names = opt::GearReliefProblem::parameter_names();
     io::CsvTable csv;
     csv.header.push_back("sample");
@@ -232,7 +211,47 @@ int run_reliability(const ReliabilityOptions& o) {
         row.push_back(s.peak_to_peak_um ? "1" : "0");
         csv.add(row);
     }
-    io::write_text(out.file("samples.csv"), csv.str());
+    return csv.str();
+
+}
+
+int run_reliability(const ReliabilityOptions& o) {
+    reliability::ReliabilitySettings rs;
+    rs.tolerance = {o.tol_mag_um, o.tol_roll_deg, o.within};
+    const std::string where = "gearopt reliability";
+    require(o.samples >= 2, where, "--samples", o.samples, "the rule: samples >= 2 (a standard deviation needs two samples)");
+    require(o.seed >= 0, where, "--seed", o.seed, "the rule: seed >= 0");
+    require(o.threads >= 0 && o.threads <= 256, where, "--threads", o.threads, "the rule: 0 <= threads <= 256");
+    rs.samples = static_cast<std::size_t>(o.samples);
+    rs.seed = static_cast<std::uint64_t>(o.seed);
+    rs.threads = static_cast<unsigned>(o.threads);
+    rs.validate(where);
+
+    const nlohmann::json result = io::read_json_file(o.result);
+    std::string config = o.config ? *o.config : "";
+    if (!o.config) {
+        if (!result.is_object() || !result.contains("config") || !result["config"].is_string())
+            throw InputError(o.result + ": config is missing (not a result.json of gearopt optimize?); give --config");
+        config = result["config"].get<std::string>();
+    }
+    const io::Case c = io::load_case(config);
+    require_analysable(c.geometry, config);
+    const ReliefDesign nominal = io::load_relief_file(o.result, c.geometry, config);  // refuses another pair
+    const double torque = result.contains("torque_Nmm") && result["torque_Nmm"].is_number()
+                              ? result["torque_Nmm"].get<double>()
+                              : c.config.pair.torque_Nmm;
+    require(torque >= 0, o.result, "torque_Nmm", torque, "the rule: torque >= 0");
+    const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
+    print_warnings(c.geometry);
+    io::OutputDir out = open_output(o.out, "reliability");
+
+    const contact::MeshModelBuild build = build_model("reliability", c.geometry, es);
+    const opt::GearReliefProblem problem(build.model, nominal.shape, opt::GearObjective::peak_to_peak, torque);
+    const reliability::ReliabilityStudy st = reliability::run_reliability(problem, nominal, rs);
+
+    print_reliability_summary(rs, st, result);
+    io::write_text(out.file("reliability.json"), reliability_json(o, config, rs, st, c, nominal, torque).dump(2) + "\n");
+    io::write_text(out.file("samples.csv"), samples_csv(st));
     write_plots(out, st);
 
     const auto dir = out.commit();
