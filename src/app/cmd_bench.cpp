@@ -88,10 +88,8 @@ double measure_eval_seconds(const opt::Problem& problem) {
     return elapsed / double(n);
 }
 
-int run_bench(const BenchOptions& o) {
-    const auto t_start = std::chrono::steady_clock::now();
-    const long long seeds = o.seeds.value_or(o.quick ? 3 : 15);
-    const long long budget = o.budget.value_or(o.quick ? 1000 : 5000);
+/// The checked method list of --methods (default: all); seeds and budget are checked here too.
+std::vector<std::string> bench_checked_methods(const BenchOptions& o, long long seeds, long long budget) {
     require(seeds >= 1 && seeds <= 1000, "--seeds", "N", seeds, "the rule: 1 <= N <= 1000");
     if (o.best_known)
         require(std::isfinite(*o.best_known) && *o.best_known > 0.0, "--best-known", "X", *o.best_known, "the rule: X > 0");
@@ -107,262 +105,213 @@ int run_bench(const BenchOptions& o) {
         require(std::find(all.begin(), all.end(), m) != all.end(), "--methods", "method", m,
                 "the rule: a comma-separated list of gearopt bench methods (see --help)");
     require(!methods.empty(), "--methods", "LIST", *o.methods, "the rule: at least one method");
+    return methods;
+}
 
-    const io::Case c = io::load_case(o.config);
-    require_analysable(c.geometry, o.config);
-    const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
-    io::OptimizeSettings s = io::read_optimize_settings(c.config);
-    print_warnings(c.geometry);
-    io::OutputDir out = open_output(o.out, "bench");
+using BenchRuns = std::map<std::string, std::vector<opt::BenchRun>>;
 
-    const contact::MeshModelBuild build = build_model("bench", c.geometry, es, ", built once for all runs...");
-    const opt::GearReliefProblem base(build.model, s.shape, s.objective, c.config.pair.torque_Nmm, s.max_magnitude_um);
-    const opt::DelayedProblem delayed(base, o.extra_cost_ms);
-    const opt::Problem& problem = o.extra_cost_ms > 0.0 ? static_cast<const opt::Problem&>(delayed) : base;
+/// The best-known value: the best exact value over all runs, refined by a long BOBYQA polish from its
+/// point (on the evaluator without the extra cost: the value does not depend on it), or --best-known.
+struct BenchBestKnown {
+    double value = 0.0;           // the reference of the relative errors
+    double over_runs = 0.0;       // before the refinement
+    double found = 0.0;           // the best found here (runs and refinement)
+    const opt::BenchRun* run = nullptr;
+    opt::PolishResult refined;
+};
 
-    opt::BenchSettings bs;
-    bs.ga = s.ga;
-    bs.surrogate = s.surrogate;
-    bs.surrogate.ga = s.ga;
-    bs.polish = s.polish_options;
-    bs.pipeline = s.pipeline;
-    bs.threads = static_cast<unsigned>(o.threads);
-
-    const double eval_s = measure_eval_seconds(problem);
-    std::fprintf(stderr, "gearopt bench: one exact evaluation %.4f ms (extra cost %.3g ms included); %zu methods x %lld seeds, budget %lld\n",
-                 1e3 * eval_s, o.extra_cost_ms, methods.size(), seeds, budget);
-
-    std::map<std::string, std::vector<opt::BenchRun>> runs;
-    for (const auto& m : methods) {
-        for (long long seed = o.first_seed; seed < o.first_seed + seeds; ++seed) {
-            opt::BenchRun r = opt::run_method(problem, m, static_cast<std::uint64_t>(seed), static_cast<std::size_t>(budget), bs);
-            std::fprintf(stderr, "  %-20s seed %3lld: best %9.5f um  %5zu exact evals  %7.2f s\n", m.c_str(), seed,
-                         r.best_value, r.trace.size(), r.trace.empty() ? 0.0 : r.trace.back().seconds);
-            runs[m].push_back(std::move(r));
-        }
-    }
-
-    // Best-known: the best exact value over all runs, refined by a long BOBYQA polish from its point
-    // (on the evaluator without the extra cost: the value does not depend on it).
-    const opt::BenchRun* best_run = nullptr;
+BenchBestKnown bench_best_known(const BenchRuns& runs, const opt::Problem& base, const std::optional<double>& given) {
+    BenchBestKnown bk;
     for (const auto& [m, rs] : runs)
         for (const auto& r : rs)
-            if (!r.best_x.empty() && (!best_run || r.best_value < best_run->best_value)) best_run = &r;
-    if (!best_run) throw NumericalError("no run of any method found a design whose evaluation succeeded");
-    const double best_over_runs = best_run->best_value;
+            if (!r.best_x.empty() && (!bk.run || r.best_value < bk.run->best_value)) bk.run = &r;
+    if (!bk.run) throw NumericalError("no run of any method found a design whose evaluation succeeded");
+    bk.over_runs = bk.run->best_value;
     opt::PolishOptions refine;
     refine.algorithm = opt::LocalAlgorithm::bobyqa;
     refine.max_evaluations = 3000;
     refine.initial_step = 0.02;
     refine.xtol_abs = 1e-9;
     std::cerr << "gearopt bench: refining the best-known value (BOBYQA, 3000 evaluations, from the best point of "
-              << best_run->method << " seed " << best_run->seed << ")...\n";
-    const opt::PolishResult refined = opt::polish(base, best_run->best_x, refine);
-    const double found = std::min(best_over_runs, refined.best_value);
+              << bk.run->method << " seed " << bk.run->seed << ")...\n";
+    bk.refined = opt::polish(base, bk.run->best_x, refine);
+    bk.found = std::min(bk.over_runs, bk.refined.best_value);
     // A given best-known makes tables of separate runs comparable; a run that beats it says so.
-    const double best_known = o.best_known ? std::min(*o.best_known, found) : found;
-    if (o.best_known && found < *o.best_known)
-        std::fprintf(stderr, "gearopt bench: this run found %.9g um, below --best-known %.9g: using it\n", found, *o.best_known);
-    require(best_known > 0.0, "gearopt bench", "best_known", best_known, "the rule: a positive objective (relative errors)");
+    bk.value = given ? std::min(*given, bk.found) : bk.found;
+    if (given && bk.found < *given)
+        std::fprintf(stderr, "gearopt bench: this run found %.9g um, below --best-known %.9g: using it\n", bk.found, *given);
+    require(bk.value > 0.0, "gearopt bench", "best_known", bk.value, "the rule: a positive objective (relative errors)");
+    return bk;
+}
 
-    // Break-even of surrogate-ga against paper-ga.
-    std::optional<opt::BreakEven> be;
-    if (runs.count("surrogate-ga") && runs.count("paper-ga"))
-        be = opt::break_even(runs["surrogate-ga"], runs["paper-ga"], best_known, eval_s);
-
-    // ---- tables ----
-    nlohmann::json j;
-    j["best_known"] = best_known;
-    j["best_known_how"] = "best exact value over all " + std::to_string(methods.size() * std::size_t(seeds)) +
-                          " runs (" + io::num(best_over_runs, 10) + " um, " + best_run->method + " seed " +
-                          std::to_string(best_run->seed) + "), refined by an NLopt BOBYQA polish of " +
-                          std::to_string(refined.evaluations) + " exact evaluations from that point (initial step 0.02, " +
-                          refined.stop_reason + ")";
-    j["best_known_before_refinement"] = best_over_runs;
-    j["best_known_found_here"] = found;
-    if (o.best_known) j["best_known_how"] = "given by --best-known (" + io::num(*o.best_known, 10) + " um); found here: " + io::num(found, 10) + " um";
-    j["best_known_x"] = refined.best_value < best_over_runs ? refined.best_x : best_run->best_x;
-    j["error_definition"] = "relative error = (best-so-far exact objective - best_known) / best_known (a fraction, not %)";
-    j["config"] = o.config;
-    j["objective"] = opt::to_string(s.objective);
-    j["seeds"] = seeds;
-    j["first_seed"] = o.first_seed;
-    j["budget"] = budget;
-    j["extra_cost_ms"] = o.extra_cost_ms;
-    j["eval_ms"] = 1e3 * eval_s;
-    j["threads"] = o.threads;
-    j["hardware_threads"] = std::thread::hardware_concurrency();
-    j["compliance_s"] = build.compliance_seconds;
-    j["skipped_methods"] = nlohmann::json::array();
-    for (const auto& [m, why] : opt::skipped_methods()) j["skipped_methods"].push_back({{"name", m}, {"reason", why}});
-    j["methods"] = nlohmann::json::array();
-
+/// The console tables and summary.csv, filled method by method.
+struct BenchTables {
     io::CsvTable summary{{"method", "seeds", "budget"}, {}};
-    for (const auto& [k, n] : kEvalBudgets) summary.header.push_back("median_error_at_" + k + "_evals");
-    for (const auto& [k, t] : kTimes) summary.header.push_back("median_error_at_" + k + "_s");
+    std::ostringstream evals, time, target;
+};
+
+void bench_table_headers(BenchTables& t) {
+    for (const auto& [k, n] : kEvalBudgets) t.summary.header.push_back("median_error_at_" + k + "_evals");
+    for (const auto& [k, s] : kTimes) t.summary.header.push_back("median_error_at_" + k + "_s");
     for (const char* h : {"evals_to_1pct", "evals_to_1pct_success", "seconds_to_1pct", "seconds_to_1pct_success",
                           "evals_to_5pct", "evals_to_5pct_success", "seconds_to_5pct", "seconds_to_5pct_success"})
-        summary.header.push_back(h);
-
-    std::ostringstream t_evals, t_time, t_target;
+        t.summary.header.push_back(h);
     char line[400];
     std::snprintf(line, sizeof line, "%-20s", "method");
-    t_evals << line;
-    t_time << line;
-    for (const auto& [k, n] : kEvalBudgets) std::snprintf(line, sizeof line, " %22s", (k + " evals").c_str()), t_evals << line;
-    for (const auto& [k, t] : kTimes) std::snprintf(line, sizeof line, " %22s", (k + " s").c_str()), t_time << line;
-    t_evals << "\n";
-    t_time << "\n";
+    t.evals << line;
+    t.time << line;
+    for (const auto& [k, n] : kEvalBudgets) std::snprintf(line, sizeof line, " %22s", (k + " evals").c_str()), t.evals << line;
+    for (const auto& [k, s] : kTimes) std::snprintf(line, sizeof line, " %22s", (k + " s").c_str()), t.time << line;
+    t.evals << "\n";
+    t.time << "\n";
     std::snprintf(line, sizeof line, "%-20s %14s %14s %14s %14s\n", "method", "evals to 1%", "s to 1%", "evals to 5%", "s to 5%");
-    t_target << line;
+    t.target << line;
+}
 
-    for (const auto& m : methods) {
-        const auto& rs = runs[m];
-        nlohmann::json mj;
-        mj["name"] = m;
-        mj["seeds"] = static_cast<long long>(rs.size());
-        std::vector<std::string> row{m, std::to_string(rs.size()), std::to_string(budget)};
-        std::snprintf(line, sizeof line, "%-20s", m.c_str());
-        t_evals << line;
-        t_time << line;
-        for (const auto& [k, n] : kEvalBudgets) {
-            const auto q = opt::error_at_evaluations(rs, n, best_known);
-            mj["median_error_at_evals"][k] = q ? nlohmann::json(q->median) : nlohmann::json(nullptr);
-            mj["quartiles_error_at_evals"][k] = q ? nlohmann::json({q->q25, q->median, q->q75}) : nlohmann::json(nullptr);
-            row.push_back(q ? io::num(q->median) : "");
-            std::snprintf(line, sizeof line, " %22s", pct(q).c_str());
-            t_evals << line;
-        }
-        for (const auto& [k, t] : kTimes) {
-            const auto q = opt::error_at_seconds(rs, t, best_known);
-            const auto qc = opt::error_at_seconds(rs, t, best_known, true);
-            mj["median_error_at_seconds"][k] = q ? nlohmann::json(q->median) : nlohmann::json(nullptr);
-            mj["quartiles_error_at_seconds"][k] = q ? nlohmann::json({q->q25, q->median, q->q75}) : nlohmann::json(nullptr);
-            mj["median_error_at_seconds_final_carried"][k] = qc ? nlohmann::json(qc->median) : nlohmann::json(nullptr);
-            row.push_back(q ? io::num(q->median) : "");
-            std::snprintf(line, sizeof line, " %22s", q ? pct(q).c_str() : qc ? ("(" + pct(qc) + ")").c_str() : "null");
-            t_time << line;
-        }
-        t_evals << "\n";
-        t_time << "\n";
-        std::snprintf(line, sizeof line, "%-20s", m.c_str());
-        t_target << line;
-        for (const auto& [tag, target] : std::vector<std::pair<std::string, double>>{{"1pct", 0.01}, {"5pct", 0.05}}) {
-            const opt::TargetStats ts = opt::target_stats(rs, target, best_known);
-            mj["evals_to_" + tag] = {{"median", opt_json(ts.median_evaluations)}, {"success_rate", ts.success_rate}};
-            mj["seconds_to_" + tag] = {{"median", opt_json(ts.median_seconds)}, {"success_rate", ts.success_rate}};
-            row.push_back(ts.median_evaluations ? io::num(*ts.median_evaluations) : "");
-            row.push_back(io::num(ts.success_rate));
-            row.push_back(ts.median_seconds ? io::num(*ts.median_seconds) : "");
-            row.push_back(io::num(ts.success_rate));
-            const std::string ev = num_or_null(ts.median_evaluations, "%.0f") + " (" + num_or_null(ts.success_rate, "%.2f") + ")";
-            const std::string se = num_or_null(ts.median_seconds, "%.3g") + " (" + num_or_null(ts.success_rate, "%.2f") + ")";
-            std::snprintf(line, sizeof line, " %14s %14s", ev.c_str(), se.c_str());
-            t_target << line;
-        }
-        t_target << "\n";
-        std::vector<double> finals, secs;
-        for (const auto& r : rs) {
-            finals.push_back(r.best_value);
-            secs.push_back(r.trace.empty() ? 0.0 : r.trace.back().seconds);
-        }
-        std::sort(finals.begin(), finals.end());
-        std::sort(secs.begin(), secs.end());
-        {  // Moré–Wild data profiles (seeds as the problem set)
-            const std::vector<double> kappas{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
-            nlohmann::json dp = nlohmann::json::array();
-            for (double tau : {1e-1, 1e-2, 1e-3})
-                dp.push_back({{"tau", tau}, {"kappa", kappas}, {"fraction", opt::data_profile(rs, tau, best_known, 8, kappas)}});
-            mj["data_profile"] = dp;
-        }
-        mj["median_final_value_um"] = finals[finals.size() / 2];
-        mj["runs"] = nlohmann::json::array();  // each run's best design: reproducible best-known points
-        for (const auto& r : rs)
-            mj["runs"].push_back({{"seed", static_cast<long long>(r.seed)}, {"best_um", r.best_value}, {"best_x", r.best_x}});
-        mj["median_run_seconds"] = secs[secs.size() / 2];
-        summary.add(row);
-        j["methods"].push_back(mj);
+/// Errors at the evaluation budgets and wall times, and the evaluations / seconds to 1 % and 5 %:
+/// the method's JSON fields, its summary.csv columns and its rows of the console tables.
+void bench_method_errors(const std::vector<opt::BenchRun>& rs, const std::string& m, double best_known,
+                         nlohmann::json& mj, std::vector<std::string>& row, BenchTables& t) {
+    char line[400];
+    std::snprintf(line, sizeof line, "%-20s", m.c_str());
+    t.evals << line;
+    t.time << line;
+    for (const auto& [k, n] : kEvalBudgets) {
+        const auto q = opt::error_at_evaluations(rs, n, best_known);
+        mj["median_error_at_evals"][k] = q ? nlohmann::json(q->median) : nlohmann::json(nullptr);
+        mj["quartiles_error_at_evals"][k] = q ? nlohmann::json({q->q25, q->median, q->q75}) : nlohmann::json(nullptr);
+        row.push_back(q ? io::num(q->median) : "");
+        std::snprintf(line, sizeof line, " %22s", pct(q).c_str());
+        t.evals << line;
     }
+    for (const auto& [k, s] : kTimes) {
+        const auto q = opt::error_at_seconds(rs, s, best_known);
+        const auto qc = opt::error_at_seconds(rs, s, best_known, true);
+        mj["median_error_at_seconds"][k] = q ? nlohmann::json(q->median) : nlohmann::json(nullptr);
+        mj["quartiles_error_at_seconds"][k] = q ? nlohmann::json({q->q25, q->median, q->q75}) : nlohmann::json(nullptr);
+        mj["median_error_at_seconds_final_carried"][k] = qc ? nlohmann::json(qc->median) : nlohmann::json(nullptr);
+        row.push_back(q ? io::num(q->median) : "");
+        std::snprintf(line, sizeof line, " %22s", q ? pct(q).c_str() : qc ? ("(" + pct(qc) + ")").c_str() : "null");
+        t.time << line;
+    }
+    t.evals << "\n";
+    t.time << "\n";
+    std::snprintf(line, sizeof line, "%-20s", m.c_str());
+    t.target << line;
+    for (const auto& [tag, target] : std::vector<std::pair<std::string, double>>{{"1pct", 0.01}, {"5pct", 0.05}}) {
+        const opt::TargetStats ts = opt::target_stats(rs, target, best_known);
+        mj["evals_to_" + tag] = {{"median", opt_json(ts.median_evaluations)}, {"success_rate", ts.success_rate}};
+        mj["seconds_to_" + tag] = {{"median", opt_json(ts.median_seconds)}, {"success_rate", ts.success_rate}};
+        row.push_back(ts.median_evaluations ? io::num(*ts.median_evaluations) : "");
+        row.push_back(io::num(ts.success_rate));
+        row.push_back(ts.median_seconds ? io::num(*ts.median_seconds) : "");
+        row.push_back(io::num(ts.success_rate));
+        const std::string ev = num_or_null(ts.median_evaluations, "%.0f") + " (" + num_or_null(ts.success_rate, "%.2f") + ")";
+        const std::string se = num_or_null(ts.median_seconds, "%.3g") + " (" + num_or_null(ts.success_rate, "%.2f") + ")";
+        std::snprintf(line, sizeof line, " %14s %14s", ev.c_str(), se.c_str());
+        t.target << line;
+    }
+    t.target << "\n";
+}
 
-    // ---- break-even ----
+/// One method's entry of bench.json (and its rows of the tables).
+nlohmann::json bench_method_json(const std::vector<opt::BenchRun>& rs, const std::string& m, long long budget,
+                                 double best_known, BenchTables& t) {
+    nlohmann::json mj;
+    mj["name"] = m;
+    mj["seeds"] = static_cast<long long>(rs.size());
+    std::vector<std::string> row{m, std::to_string(rs.size()), std::to_string(budget)};
+    bench_method_errors(rs, m, best_known, mj, row, t);
+    std::vector<double> finals, secs;
+    for (const auto& r : rs) {
+        finals.push_back(r.best_value);
+        secs.push_back(r.trace.empty() ? 0.0 : r.trace.back().seconds);
+    }
+    std::sort(finals.begin(), finals.end());
+    std::sort(secs.begin(), secs.end());
+    {  // Moré–Wild data profiles (seeds as the problem set)
+        const std::vector<double> kappas{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+        nlohmann::json dp = nlohmann::json::array();
+        for (double tau : {1e-1, 1e-2, 1e-3})
+            dp.push_back({{"tau", tau}, {"kappa", kappas}, {"fraction", opt::data_profile(rs, tau, best_known, 8, kappas)}});
+        mj["data_profile"] = dp;
+    }
+    mj["median_final_value_um"] = finals[finals.size() / 2];
+    mj["runs"] = nlohmann::json::array();  // each run's best design: reproducible best-known points
+    for (const auto& r : rs)
+        mj["runs"].push_back({{"seed", static_cast<long long>(r.seed)}, {"best_um", r.best_value}, {"best_x", r.best_x}});
+    mj["median_run_seconds"] = secs[secs.size() / 2];
+    t.summary.add(row);
+    return mj;
+}
+
+/// Break-even of surrogate-ga against paper-ga: bench.json's break_even fields and the console text.
+std::string bench_break_even(const std::optional<opt::BreakEven>& be, BenchRuns& runs, double eval_s,
+                             double best_known, nlohmann::json& j) {
     std::ostringstream t_be;
-    if (be) {
-        nlohmann::json bj;
-        bj["target"] = be->target;
-        bj["target_rule"] = be->target_rule;
-        bj["eval_ms_measured"] = 1e3 * eval_s;
-        bj["surrogate_evals_to_target"] = opt_json(be->surrogate_evaluations);
-        bj["ga_evals_to_target"] = opt_json(be->ga_evaluations);
-        bj["surrogate_overhead_to_target_s"] = opt_json(be->surrogate_overhead_s);
-        bj["ga_overhead_to_target_s"] = opt_json(be->ga_overhead_s);
-        bj["surrogate_overhead_per_generation_ms"] = opt_json(be->surrogate_overhead_per_generation_ms);
-        bj["break_even_eval_ms"] = opt_json(be->eval_ms);
-        bj["note"] = be->note;
-        // The check at this run's cost: predicted winner against the measured times to the target.
-        const auto ts = opt::target_stats(runs["surrogate-ga"], be->target, best_known);
-        const auto tg = opt::target_stats(runs["paper-ga"], be->target, best_known);
-        std::string predicted = "undefined", observed = "undefined";
-        if (be->eval_ms) predicted = 1e3 * eval_s > *be->eval_ms ? "surrogate-ga" : "paper-ga";
-        else if (be->surrogate_evaluations && be->ga_evaluations) predicted = "paper-ga";
-        if (ts.median_seconds && tg.median_seconds) observed = *ts.median_seconds < *tg.median_seconds ? "surrogate-ga" : "paper-ga";
-        bj["check"] = {{"surrogate_seconds_to_target", opt_json(ts.median_seconds)},
-                       {"ga_seconds_to_target", opt_json(tg.median_seconds)},
-                       {"predicted_faster", predicted},
-                       {"observed_faster", observed}};
-        j["break_even"] = bj;
-        j["break_even_eval_ms"] = opt_json(be->eval_ms);
-        std::snprintf(line, sizeof line,
-                      "break-even (surrogate-ga vs paper-ga, target %.3g %%: %s)\n"
-                      "  exact evaluation %.4f ms; evaluations to target: surrogate %s, GA %s; overhead to target: "
-                      "surrogate %s s, GA %s s; surrogate overhead per generation %s ms\n",
-                      100 * be->target, be->target_rule.c_str(), 1e3 * eval_s,
-                      num_or_null(be->surrogate_evaluations, "%.0f").c_str(), num_or_null(be->ga_evaluations, "%.0f").c_str(),
-                      num_or_null(be->surrogate_overhead_s, "%.3g").c_str(), num_or_null(be->ga_overhead_s, "%.3g").c_str(),
-                      num_or_null(be->surrogate_overhead_per_generation_ms, "%.3g").c_str());
-        t_be << line;
-        std::snprintf(line, sizeof line,
-                      "  break_even_eval_ms = %s (%s)\n  check at this cost: predicted faster %s, observed faster %s "
-                      "(median seconds to target: surrogate %s, GA %s)\n",
-                      num_or_null(be->eval_ms, "%.4g").c_str(), be->note.c_str(), predicted.c_str(), observed.c_str(),
-                      num_or_null(ts.median_seconds, "%.3g").c_str(), num_or_null(tg.median_seconds, "%.3g").c_str());
-        t_be << line;
-    } else {
+    if (!be) {
         j["break_even_eval_ms"] = nullptr;
         j["break_even"] = {{"note", "needs both surrogate-ga and paper-ga in --methods"}};
         t_be << "break-even: not computed (needs both surrogate-ga and paper-ga in --methods)\n";
+        return t_be.str();
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    j["wall_time_s"] = wall;
+    nlohmann::json bj;
+    bj["target"] = be->target;
+    bj["target_rule"] = be->target_rule;
+    bj["eval_ms_measured"] = 1e3 * eval_s;
+    bj["surrogate_evals_to_target"] = opt_json(be->surrogate_evaluations);
+    bj["ga_evals_to_target"] = opt_json(be->ga_evaluations);
+    bj["surrogate_overhead_to_target_s"] = opt_json(be->surrogate_overhead_s);
+    bj["ga_overhead_to_target_s"] = opt_json(be->ga_overhead_s);
+    bj["surrogate_overhead_per_generation_ms"] = opt_json(be->surrogate_overhead_per_generation_ms);
+    bj["break_even_eval_ms"] = opt_json(be->eval_ms);
+    bj["note"] = be->note;
+    // The check at this run's cost: predicted winner against the measured times to the target.
+    const auto ts = opt::target_stats(runs["surrogate-ga"], be->target, best_known);
+    const auto tg = opt::target_stats(runs["paper-ga"], be->target, best_known);
+    std::string predicted = "undefined", observed = "undefined";
+    if (be->eval_ms) predicted = 1e3 * eval_s > *be->eval_ms ? "surrogate-ga" : "paper-ga";
+    else if (be->surrogate_evaluations && be->ga_evaluations) predicted = "paper-ga";
+    if (ts.median_seconds && tg.median_seconds) observed = *ts.median_seconds < *tg.median_seconds ? "surrogate-ga" : "paper-ga";
+    bj["check"] = {{"surrogate_seconds_to_target", opt_json(ts.median_seconds)},
+                   {"ga_seconds_to_target", opt_json(tg.median_seconds)},
+                   {"predicted_faster", predicted},
+                   {"observed_faster", observed}};
+    j["break_even"] = bj;
+    j["break_even_eval_ms"] = opt_json(be->eval_ms);
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "break-even (surrogate-ga vs paper-ga, target %.3g %%: %s)\n"
+                  "  exact evaluation %.4f ms; evaluations to target: surrogate %s, GA %s; overhead to target: "
+                  "surrogate %s s, GA %s s; surrogate overhead per generation %s ms\n",
+                  100 * be->target, be->target_rule.c_str(), 1e3 * eval_s,
+                  num_or_null(be->surrogate_evaluations, "%.0f").c_str(), num_or_null(be->ga_evaluations, "%.0f").c_str(),
+                  num_or_null(be->surrogate_overhead_s, "%.3g").c_str(), num_or_null(be->ga_overhead_s, "%.3g").c_str(),
+                  num_or_null(be->surrogate_overhead_per_generation_ms, "%.3g").c_str());
+    t_be << line;
+    std::snprintf(line, sizeof line,
+                  "  break_even_eval_ms = %s (%s)\n  check at this cost: predicted faster %s, observed faster %s "
+                  "(median seconds to target: surrogate %s, GA %s)\n",
+                  num_or_null(be->eval_ms, "%.4g").c_str(), be->note.c_str(), predicted.c_str(), observed.c_str(),
+                  num_or_null(ts.median_seconds, "%.3g").c_str(), num_or_null(tg.median_seconds, "%.3g").c_str());
+    t_be << line;
+    return t_be.str();
+}
 
-    std::cout << "gearopt bench: " << o.config << ", objective " << opt::to_string(s.objective) << ", " << seeds
-              << " seeds, budget " << budget << " exact evaluations, extra cost " << o.extra_cost_ms << " ms, threads "
-              << o.threads << "\n"
-              << "best_known = " << io::num(best_known, 8) << " um (" << j["best_known_how"].get<std::string>() << ")\n\n"
-              << "median [q25, q75] relative error in % at exact-evaluation budgets:\n"
-              << t_evals.str()
-              << "\nmedian [q25, q75] relative error in % at wall times (in parentheses: some runs had ended before, "
-                 "their final value carried; bench.json keeps those null):\n"
-              << t_time.str() << "\nmedian exact evaluations / seconds to reach 1 % and 5 % (success rate):\n"
-              << t_target.str() << "\n"
-              << t_be.str();
-    for (const auto& [m, why] : opt::skipped_methods()) std::cout << "skipped " << m << ": " << why << "\n";
-    std::snprintf(line, sizeof line, "total wall time %.1f s\n", wall);
-    std::cout << line;
+/// traces.csv: every exact evaluation of every run.
+std::string bench_traces_csv(const std::vector<std::string>& methods, BenchRuns& runs) {
+    io::CsvTable tr{{"method", "seed", "evaluation", "value_um", "ok", "best_so_far_um", "seconds"}, {}};
+    for (const auto& m : methods)
+        for (const auto& r : runs[m])
+            for (const auto& e : r.trace)
+                tr.add({m, std::to_string(r.seed), std::to_string(e.evaluation), io::num(e.value), e.ok ? "1" : "0",
+                        io::num(e.best_so_far), io::num(e.seconds, 6)});
+    return tr.str();
+}
 
-    j["warnings"] = c.geometry.warnings;
-    io::write_text(out.file("bench.json"), j.dump(2) + "\n");
-    io::write_text(out.file("summary.csv"), summary.str());
-    {
-        io::CsvTable tr{{"method", "seed", "evaluation", "value_um", "ok", "best_so_far_um", "seconds"}, {}};
-        for (const auto& m : methods)
-            for (const auto& r : runs[m])
-                for (const auto& e : r.trace)
-                    tr.add({m, std::to_string(r.seed), std::to_string(e.evaluation), io::num(e.value), e.ok ? "1" : "0",
-                            io::num(e.best_so_far), io::num(e.seconds, 6)});
-        io::write_text(out.file("traces.csv"), tr.str());
-    }
-
-    // ---- plots: median relative error per method (log axes, floor kPlotFloor) ----
+/// Plots: median relative error per method against evaluations and wall time (log axes, floor kPlotFloor).
+void bench_plots(const io::OutputDir& out, const std::vector<std::string>& methods, BenchRuns& runs, long long seeds,
+                 long long budget, double best_known) {
     io::PlotSpec pe{"Relative error vs exact evaluations: median, band q25-q75 (" + std::to_string(seeds) + " seeds)", "exact evaluations",
                     "relative error to best-known", {}, false, true, true, "set key outside right\nset yrange [1e-4:*]\nset format y '10^{%L}'", 1100, 600};
     io::PlotSpec pt{"Relative error vs wall time: median, band q25-q75 (" + std::to_string(seeds) + " seeds, all overhead included)",
@@ -403,6 +352,111 @@ int run_bench(const BenchOptions& o) {
     }
     io::write_plot(out.file("error_vs_evaluations"), pe);
     io::write_plot(out.file("error_vs_seconds"), pt);
+}
+
+int run_bench(const BenchOptions& o) {
+    const auto t_start = std::chrono::steady_clock::now();
+    const long long seeds = o.seeds.value_or(o.quick ? 3 : 15);
+    const long long budget = o.budget.value_or(o.quick ? 1000 : 5000);
+    const std::vector<std::string> methods = bench_checked_methods(o, seeds, budget);
+
+    const io::Case c = io::load_case(o.config);
+    require_analysable(c.geometry, o.config);
+    const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
+    io::OptimizeSettings s = io::read_optimize_settings(c.config);
+    print_warnings(c.geometry);
+    io::OutputDir out = open_output(o.out, "bench");
+
+    const contact::MeshModelBuild build = build_model("bench", c.geometry, es, ", built once for all runs...");
+    const opt::GearReliefProblem base(build.model, s.shape, s.objective, c.config.pair.torque_Nmm, s.max_magnitude_um);
+    const opt::DelayedProblem delayed(base, o.extra_cost_ms);
+    const opt::Problem& problem = o.extra_cost_ms > 0.0 ? static_cast<const opt::Problem&>(delayed) : base;
+
+    opt::BenchSettings bs;
+    bs.ga = s.ga;
+    bs.surrogate = s.surrogate;
+    bs.surrogate.ga = s.ga;
+    bs.polish = s.polish_options;
+    bs.pipeline = s.pipeline;
+    bs.threads = static_cast<unsigned>(o.threads);
+
+    const double eval_s = measure_eval_seconds(problem);
+    std::fprintf(stderr, "gearopt bench: one exact evaluation %.4f ms (extra cost %.3g ms included); %zu methods x %lld seeds, budget %lld\n",
+                 1e3 * eval_s, o.extra_cost_ms, methods.size(), seeds, budget);
+
+    BenchRuns runs;
+    for (const auto& m : methods) {
+        for (long long seed = o.first_seed; seed < o.first_seed + seeds; ++seed) {
+            opt::BenchRun r = opt::run_method(problem, m, static_cast<std::uint64_t>(seed), static_cast<std::size_t>(budget), bs);
+            std::fprintf(stderr, "  %-20s seed %3lld: best %9.5f um  %5zu exact evals  %7.2f s\n", m.c_str(), seed,
+                         r.best_value, r.trace.size(), r.trace.empty() ? 0.0 : r.trace.back().seconds);
+            runs[m].push_back(std::move(r));
+        }
+    }
+
+    const BenchBestKnown bk = bench_best_known(runs, base, o.best_known);
+    const double best_known = bk.value;
+
+    // Break-even of surrogate-ga against paper-ga.
+    std::optional<opt::BreakEven> be;
+    if (runs.count("surrogate-ga") && runs.count("paper-ga"))
+        be = opt::break_even(runs["surrogate-ga"], runs["paper-ga"], best_known, eval_s);
+
+    // ---- tables ----
+    nlohmann::json j;
+    j["best_known"] = best_known;
+    j["best_known_how"] = "best exact value over all " + std::to_string(methods.size() * std::size_t(seeds)) +
+                          " runs (" + io::num(bk.over_runs, 10) + " um, " + bk.run->method + " seed " +
+                          std::to_string(bk.run->seed) + "), refined by an NLopt BOBYQA polish of " +
+                          std::to_string(bk.refined.evaluations) + " exact evaluations from that point (initial step 0.02, " +
+                          bk.refined.stop_reason + ")";
+    j["best_known_before_refinement"] = bk.over_runs;
+    j["best_known_found_here"] = bk.found;
+    if (o.best_known) j["best_known_how"] = "given by --best-known (" + io::num(*o.best_known, 10) + " um); found here: " + io::num(bk.found, 10) + " um";
+    j["best_known_x"] = bk.refined.best_value < bk.over_runs ? bk.refined.best_x : bk.run->best_x;
+    j["error_definition"] = "relative error = (best-so-far exact objective - best_known) / best_known (a fraction, not %)";
+    j["config"] = o.config;
+    j["objective"] = opt::to_string(s.objective);
+    j["seeds"] = seeds;
+    j["first_seed"] = o.first_seed;
+    j["budget"] = budget;
+    j["extra_cost_ms"] = o.extra_cost_ms;
+    j["eval_ms"] = 1e3 * eval_s;
+    j["threads"] = o.threads;
+    j["hardware_threads"] = std::thread::hardware_concurrency();
+    j["compliance_s"] = build.compliance_seconds;
+    j["skipped_methods"] = nlohmann::json::array();
+    for (const auto& [m, why] : opt::skipped_methods()) j["skipped_methods"].push_back({{"name", m}, {"reason", why}});
+    j["methods"] = nlohmann::json::array();
+
+    BenchTables tables;
+    bench_table_headers(tables);
+    for (const auto& m : methods) j["methods"].push_back(bench_method_json(runs[m], m, budget, best_known, tables));
+    const std::string t_be = bench_break_even(be, runs, eval_s, best_known, j);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    j["wall_time_s"] = wall;
+
+    std::cout << "gearopt bench: " << o.config << ", objective " << opt::to_string(s.objective) << ", " << seeds
+              << " seeds, budget " << budget << " exact evaluations, extra cost " << o.extra_cost_ms << " ms, threads "
+              << o.threads << "\n"
+              << "best_known = " << io::num(best_known, 8) << " um (" << j["best_known_how"].get<std::string>() << ")\n\n"
+              << "median [q25, q75] relative error in % at exact-evaluation budgets:\n"
+              << tables.evals.str()
+              << "\nmedian [q25, q75] relative error in % at wall times (in parentheses: some runs had ended before, "
+                 "their final value carried; bench.json keeps those null):\n"
+              << tables.time.str() << "\nmedian exact evaluations / seconds to reach 1 % and 5 % (success rate):\n"
+              << tables.target.str() << "\n"
+              << t_be;
+    for (const auto& [m, why] : opt::skipped_methods()) std::cout << "skipped " << m << ": " << why << "\n";
+    char line[400];
+    std::snprintf(line, sizeof line, "total wall time %.1f s\n", wall);
+    std::cout << line;
+
+    j["warnings"] = c.geometry.warnings;
+    io::write_text(out.file("bench.json"), j.dump(2) + "\n");
+    io::write_text(out.file("summary.csv"), tables.summary.str());
+    io::write_text(out.file("traces.csv"), bench_traces_csv(methods, runs));
+    bench_plots(out, methods, runs, seeds, budget, best_known);
 
     const auto dir = out.commit();
     std::cout << "\nwrote " << dir.string()
