@@ -25,9 +25,9 @@ inline void print_warnings(const PairGeometry& g) {
 /// The run's output folder (--out, or a new default one), checked before any computation; its staging
 /// folder is removed if SIGINT, SIGTERM or SIGHUP arrives before the run commits it.
 inline io::OutputDir open_output(const std::optional<std::string>& out, const std::string& command) {
-    io::OutputDir dir = io::OutputDir::create(out, command);
-    remove_on_interrupt(dir.staging_path());
-    return dir;
+    // Registered before the staging folder exists: a signal between its creation and a later registration
+    // would leave it behind.
+    return io::OutputDir::create(out, command, "gearopt-out", [](const std::filesystem::path& staging) { remove_on_interrupt(staging); });
 }
 
 /// `command`: the subcommand's name in the progress line; `note`: what follows "(FE)" in it.

@@ -129,7 +129,8 @@ OutputDir::~OutputDir() {
 }
 
 OutputDir OutputDir::create(const std::optional<std::string>& requested, const std::string& command,
-                            const fs::path& default_parent) {
+                            const fs::path& default_parent,
+                            const std::function<void(const fs::path&)>& before_staging) {
     fs::path final_path;
     if (requested) {
         final_path = checked_requested(*requested);
@@ -156,6 +157,7 @@ OutputDir OutputDir::create(const std::optional<std::string>& requested, const s
     remove_stale_staging(staging.parent_path());
     if (requested) fs::remove_all(staging, ec);  // a leftover of an earlier process with this PID (it is gone)
     ec.clear();
+    if (before_staging) before_staging(staging);
     fs::create_directories(staging, ec);
     if (ec) {
         for (const auto& p : made) fs::remove(p, ec);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,8 +18,11 @@ public:
     /// an empty value, a file or a folder holding files is an InputError). Without it a new folder
     /// DEFAULT_PARENT/COMMAND-YYYYMMDD-HHMMSS-PID[-N] is chosen: the PID makes two runs started in the same
     /// second distinct. Every problem of the folder is found here, before any computation.
+    /// `before_staging` (if set) is called with the staging folder's path just before the folder is created,
+    /// so a signal handler knows it before it can exist (no window in which an interrupt leaves it behind).
     static OutputDir create(const std::optional<std::string>& requested, const std::string& command,
-                            const std::filesystem::path& default_parent = "gearopt-out");
+                            const std::filesystem::path& default_parent = "gearopt-out",
+                            const std::function<void(const std::filesystem::path&)>& before_staging = {});
 
     OutputDir(OutputDir&&) noexcept;
     OutputDir& operator=(OutputDir&&) = delete;
