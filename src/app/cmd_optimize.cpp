@@ -74,6 +74,9 @@ opt::OptimizeOptions optimize_options(const OptimizeCli& o, io::OptimizeSettings
                  : s.strategy == io::Strategy::surrogate ? opt::OptimizeStrategy::surrogate
                                                          : opt::OptimizeStrategy::pipeline;
     r.polish = s.polish;
+    // certify() below re-evaluates the design with its curve (and its robust or load-range statistics) and
+    // checks the value: the library's own re-evaluation would be the same work done twice.
+    r.certify = false;
     r.ga = s.ga;
     r.surrogate = s.surrogate;
     r.surrogate.ga = s.ga;  // the [optimizer] GA settings drive the surrogate GA too
@@ -118,10 +121,6 @@ struct Certified {
 
 Certified certify(const Targets& t, const contact::MeshModel& model, const PairGeometry& geometry, double torque,
                   const opt::OptimizeSummary& r) {
-    if (r.status == opt::OptimizeStatus::certification_failed)
-        throw NumericalError("certification failed: re-evaluation gave " +
-                             (r.certified_value ? io::num(*r.certified_value, 17) : std::string("a failure")) +
-                             " instead of " + io::num(r.best_value, 17));
     if (r.status != opt::OptimizeStatus::completed) throw NumericalError(r.message);
     Certified c;
     c.design = t.nominal->design(r.best_x);
