@@ -68,6 +68,17 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
     p.cmaes.prescreen_points = static_cast<std::size_t>(r.integer_or(
         "prescreen_points", static_cast<long long>(p.cmaes.prescreen_points), [](long long v) { return v >= 10 && v <= 1000; },
         "10 <= prescreen_points <= 1000"));
+    p.hop_fraction = r.number_or("hop_fraction", p.hop_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
+                                 "hop_fraction = -1 (automatic) or 0 <= hop_fraction <= 0.9");
+    p.final_fraction = r.number_or("final_fraction", p.final_fraction, [](double v) { return v >= 0 && v <= 0.5; },
+                                   "0 <= final_fraction <= 0.5");
+    p.hop_step = r.number_or("hop_step", p.hop_step, [](double v) { return v > 0 && v <= 1; }, "0 < hop_step <= 1 (scaled units)");
+    p.hop_coordinates = static_cast<std::size_t>(r.integer_or("hop_coordinates", static_cast<long long>(p.hop_coordinates),
+                                                              [](long long v) { return v >= 1 && v <= 8; }, "1 <= hop_coordinates <= 8"));
+    p.hop_min_radius = r.number_or("hop_min_radius", p.hop_min_radius, [](double v) { return v > 0 && v < 0.5; },
+                                   "0 < hop_min_radius < 0.5 (scaled units)");
+    p.hop_evaluations = static_cast<std::size_t>(r.integer_or("hop_evaluations", static_cast<long long>(p.hop_evaluations),
+                                                              [](long long v) { return v >= 20 && v <= 100000; }, "20 <= hop_evaluations <= 1e5"));
     p.minimax.initial_radius = r.number_or("trust_radius", p.minimax.initial_radius, [](double v) { return v > 1e-6 && v <= 0.5; },
                                            "1e-6 < trust_radius <= 0.5 (scaled units)");
     p.minimax.fd_step = r.number_or("fd_step", p.minimax.fd_step, [](double v) { return v > 0 && v <= 0.01; },

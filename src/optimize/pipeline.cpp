@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "gearopt/common/error.hpp"
+#include "gearopt/optimize/random.hpp"
 
 namespace gearopt::opt {
 
@@ -101,6 +102,51 @@ std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const
 }
 }  // namespace
 
+namespace {
+// Monotonic basin hopping (docs/theory.md, basin hopping). The peak-to-peak has many local minima (designs
+// where a relief start sits on a contact change, with the extremes balanced there), each reached exactly by
+// the minimax polish in about 100 evaluations, so restarting the polish from perturbed copies of the best
+// design reaches better basins more often than CMA-ES generations or random starts do (README, Optimizer).
+// Each hop perturbs hop_coordinates random coordinates of the best design by up to +-hop_step (scaled),
+// polishes coarsely, and the recorder keeps the better point. Stops when `end` is reached; returns the hops.
+struct HopCount {
+    std::size_t hops = 0, improved = 0;
+};
+
+HopCount basin_hopping(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, PipelineResult* res) {
+    HopCount h;
+    if (!rec.has_best()) return h;
+    const Bounds b = rec.problem().bounds();
+    const std::size_t d = b.lower.size();
+    Rng rng(o.seed ^ 0x6a09e667f3bcc909ULL);  // its own stream: CMA-ES's draws stay as they were
+    constexpr std::size_t kMinHop = 2 * 8 + 4;  // two linearisations and a step or two: less is not a hop
+    PipelineOptions coarse = o;
+    coarse.minimax.min_radius = o.hop_min_radius;
+    coarse.bound_snap = 0.0;
+    auto polish_to = [&](const std::vector<double>& x) {
+        const std::size_t left = end - rec.evaluations();
+        polish_from(rec, coarse, x, std::min(o.hop_evaluations, left), res);
+    };
+    polish_to(rec.best_x());
+    std::vector<std::size_t> order(d);
+    while (rec.evaluations() + std::max(kMinHop, 2 * d + 4) <= end) {
+        const double before = rec.best_value();
+        std::vector<double> y = rec.best_x();
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        for (std::size_t k = d - 1; k > 0; --k) std::swap(order[k], order[rng.below(k + 1)]);  // Fisher-Yates
+        for (std::size_t j = 0; j < std::min(o.hop_coordinates, d); ++j) {
+            const std::size_t k = order[j];
+            const double w = b.upper[k] - b.lower[k];
+            y[k] = std::clamp(y[k] + (2.0 * rng.uniform() - 1.0) * o.hop_step * w, b.lower[k], b.upper[k]);
+        }
+        polish_to(y);
+        ++h.hops;
+        if (rec.best_value() < before) ++h.improved;
+    }
+    return h;
+}
+}  // namespace
+
 std::size_t polish_designs(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, std::size_t first_point,
                            PipelineResult* res) {
     if (!rec.has_best()) return 0;
@@ -141,6 +187,17 @@ void PipelineOptions::validate(std::size_t dimension) const {
     require(start_separation >= 0.0, w, "start_separation", start_separation, "start_separation >= 0");
     require(polish_starts >= 1, w, "polish_starts", polish_starts, "polish_starts >= 1");
     require(bound_snap >= 0.0 && bound_snap < 0.5, w, "bound_snap", bound_snap, "0 <= bound_snap < 0.5");
+    require(hop_fraction == -1.0 || (hop_fraction >= 0.0 && hop_fraction <= 0.9), w, "hop_fraction", hop_fraction,
+            "hop_fraction = -1 (automatic) or 0 <= hop_fraction <= 0.9");
+    require(final_fraction >= 0.0 && final_fraction <= 0.5, w, "final_fraction", final_fraction, "0 <= final_fraction <= 0.5");
+    const double hops = hop_fraction == -1.0 ? kAutoHopFraction : hop_fraction;
+    require(std::max(ga_fraction, 0.0) + hops + final_fraction < 1.0, w, "ga_fraction + hop_fraction + final_fraction",
+            std::max(ga_fraction, 0.0) + hops + final_fraction, "< 1 (CMA-ES needs a share)");
+    require(hop_step > 0.0 && hop_step <= 1.0, w, "hop_step", hop_step, "0 < hop_step <= 1 (scaled units)");
+    require(hop_coordinates >= 1, w, "hop_coordinates", hop_coordinates, "hop_coordinates >= 1");
+    require(hop_min_radius > 0.0 && hop_min_radius < minimax.initial_radius, w, "hop_min_radius", hop_min_radius,
+            "0 < hop_min_radius < the polish's initial trust radius");
+    require(hop_evaluations >= 20, w, "hop_evaluations", hop_evaluations, "hop_evaluations >= 20");
     cmaes.validate(dimension);
     minimax.validate();
     bobyqa.validate();
@@ -163,6 +220,12 @@ PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& optio
     EvaluationRecorder recorder(problem);
     return run_pipeline(recorder, options);
 }
+
+namespace {
+void finish_with_hops(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, PipelineResult& res);
+void finish_with_restarts(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, std::size_t first_point,
+                          PipelineResult& res);
+}  // namespace
 
 PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
     const Problem& problem = rec.problem();
@@ -190,8 +253,13 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
     c.starts = distinct_best(pts, vals, problem.bounds(), o.starts, o.start_separation);
     c.seed = o.seed;
     c.threads = o.threads;
+    const double hop_fraction = o.polish == PolishKind::none ? 0.0
+                                : o.hop_fraction >= 0.0     ? o.hop_fraction
+                                : problem.has_curve()       ? kAutoHopFraction
+                                                            : 0.0;
+    const double tail_fraction = hop_fraction > 0.0 ? hop_fraction + o.final_fraction : o.polish_fraction;
     const auto polish_budget =
-        o.polish == PolishKind::none ? 0 : static_cast<std::size_t>(std::round(o.polish_fraction * double(o.budget)));
+        o.polish == PolishKind::none ? 0 : static_cast<std::size_t>(std::round(tail_fraction * double(o.budget)));
     const std::size_t global_end = end - std::min(polish_budget, end - rec.evaluations());
     if (global_end > rec.evaluations()) {
         c.max_evaluations = global_end - rec.evaluations();
@@ -200,8 +268,38 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
     res.global_evaluations = used() - res.ga_evaluations;
     res.global_best = rec.best_value();
 
-    // 3. Polish; unused budget goes back to CMA-ES restarts (random means, a new seed each round),
+    if (hop_fraction > 0.0) {
+        finish_with_hops(rec, o, end, res);
+    } else {
+        finish_with_restarts(rec, o, end, first_point, res);
+    }
+    res.evaluations = used();
+    res.failures = rec.failures() - fail0;
+    set_run_best(res, rec.best_x(), rec.best_value());
+    return res;
+}
+
+namespace {
+// Phase 3 with basin hopping: hops until final_fraction of the budget is left, the fine polish of the
+// best, then hops again with whatever the polish did not need.
+void finish_with_hops(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, PipelineResult& res) {
+    const std::size_t e0 = rec.evaluations();
+    const auto final_budget = static_cast<std::size_t>(std::round(o.final_fraction * double(o.budget)));
+    HopCount h = basin_hopping(rec, o, end - std::min(final_budget, end - rec.evaluations()), &res);
+    const std::size_t hop_end = rec.evaluations();
+    polish_from(rec, o, rec.best_x(), end - rec.evaluations(), &res);
+    const std::size_t fine = rec.evaluations() - hop_end;
+    const HopCount more = basin_hopping(rec, o, end, &res);
+    res.hops = h.hops + more.hops;
+    res.hops_improved = h.improved + more.improved;
+    res.polish_evaluations += fine;
+    res.hop_evaluations = rec.evaluations() - e0 - fine;
+}
+
+// Phase 3 without it: polish; unused budget goes back to CMA-ES restarts (random means, a new seed each round),
     //    followed by a polish of the new best if it moved.
+void finish_with_restarts(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, std::size_t first_point,
+                          PipelineResult& res) {
     std::uint64_t round = 0;
     double polished_at = kInf;
     while (rec.evaluations() < end) {
@@ -223,10 +321,7 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
         res.cmaes_runs += run_cmaes(rec, r).runs;
         res.global_evaluations += r.max_evaluations;
     }
-    res.evaluations = used();
-    res.failures = rec.failures() - fail0;
-    set_run_best(res, rec.best_x(), rec.best_value());
-    return res;
 }
+}  // namespace
 
 }  // namespace gearopt::opt

@@ -7,6 +7,7 @@
 #include <gearopt/optimize/minimax.hpp>
 #include <gearopt/optimize/pipeline.hpp>
 #include <gearopt/optimize/test_problems.hpp>
+#include <gearopt/common/error.hpp>
 
 #include <cmath>
 
@@ -185,4 +186,89 @@ TEST_CASE("CMA-ES with Kriging pre-selection: budget, sphere minimum, determinis
     CHECK(r1.best_value == r2.best_value);
     o.prescreen_factor = 0;
     CHECK_THROWS(run_cmaes(sphere, o));
+}
+
+namespace {
+// A multimodal minimax problem with a known optimum: the peak-to-peak of the two-entry curve
+// {R(x), 0} is the Rastrigin function R >= 0 itself (global minimum 0 at the origin, a local minimum
+// near every integer point), so the minimax polish alone stops in the basin it starts in.
+class RastriginCurve final : public Problem {
+public:
+    explicit RastriginCurve(std::size_t d) : r_(d) {}
+    std::size_t dimension() const override { return r_.dimension(); }
+    Bounds bounds() const override { return r_.bounds(); }
+    std::optional<double> evaluate(std::span<const double> x) const override { return r_.evaluate(x); }
+    bool has_curve() const override { return true; }
+    std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override {
+        const double v = *r_.evaluate(x);
+        CurveEvaluation c;
+        c.value = v;
+        c.curve = {v, 0.0};
+        return c;
+    }
+    const Rastrigin& analytic() const { return r_; }
+
+private:
+    Rastrigin r_;
+};
+}  // namespace
+
+TEST_CASE("basin hopping (the default for curve problems) leaves the local minima a polish stops in", "[known-optimum]") {
+    const RastriginCurve p(2);
+    const std::vector<double> start{2.1, -1.9};
+    const PolishResult alone = minimax_polish(p, start, MinimaxPolishOptions{});
+    INFO("polish alone: " << alone.best_value);
+    CHECK(alone.best_value > 1.0);  // a local minimum: the polish cannot leave its basin
+    PipelineOptions o;  // shipped defaults: CMA-ES, then basin hopping, then the fine polish
+    const PipelineResult r = run_pipeline(p, o);
+    INFO("pipeline: " << r.best_value << " after " << r.hops << " hops (" << r.hops_improved << " improved), "
+                      << r.global_evaluations << " CMA-ES evaluations");
+    REQUIRE(r.status == RunStatus::completed);
+    CHECK(r.evaluations <= o.budget);
+    CHECK(r.hops > 0);
+    CHECK(r.polish_used == "minimax");
+    CHECK(r.best_value < 1e-8);
+    CHECK(p.analytic().distance_to_minimiser(r.best_x) < 1e-4);
+    // The same with hops off: CMA-ES and its polish, on the same budget, as a reference for the gain.
+    o.hop_fraction = 0.0;
+    const PipelineResult off = run_pipeline(p, o);
+    INFO("without hops: " << off.best_value);
+    CHECK(off.hops == 0);
+}
+
+TEST_CASE("basin hopping is deterministic for any thread count and stays in the budget", "[determinism]") {
+    const RastriginCurve p(4);
+    PipelineOptions o;
+    o.budget = 500;
+    o.seed = 11;
+    EvaluationRecorder a(p), b(p);
+    const PipelineResult r1 = run_pipeline(a, o);
+    o.threads = 2;
+    const PipelineResult r2 = run_pipeline(b, o);
+    CHECK(r1.hops > 0);
+    CHECK(a.evaluations() <= 500);
+    CHECK(r1.evaluations == a.evaluations());
+    CHECK(r1.ga_evaluations + r1.global_evaluations + r1.hop_evaluations + r1.polish_evaluations == r1.evaluations);
+    CHECK(r1.best_value == r2.best_value);
+    CHECK(r1.best_x == r2.best_x);
+    CHECK(r1.hops == r2.hops);
+    REQUIRE(a.trace().size() == b.trace().size());
+    for (std::size_t i = 0; i < a.trace().size(); ++i) CHECK(a.trace()[i].value == b.trace()[i].value);
+}
+
+TEST_CASE("PipelineOptions: the basin-hopping keys are validated", "[input]") {
+    auto bad = [](auto edit) {
+        PipelineOptions o;
+        edit(o);
+        CHECK_THROWS_AS(o.validate(4), gearopt::InputError);
+    };
+    bad([](PipelineOptions& o) { o.hop_fraction = 0.95; });
+    bad([](PipelineOptions& o) { o.hop_fraction = -0.5; });
+    bad([](PipelineOptions& o) { o.final_fraction = 0.6; });
+    bad([](PipelineOptions& o) { o.hop_fraction = 0.6, o.final_fraction = 0.45; });
+    bad([](PipelineOptions& o) { o.hop_step = 0.0; });
+    bad([](PipelineOptions& o) { o.hop_coordinates = 0; });
+    bad([](PipelineOptions& o) { o.hop_min_radius = 0.2; });
+    bad([](PipelineOptions& o) { o.hop_evaluations = 5; });
+    CHECK_NOTHROW(PipelineOptions{}.validate(4));
 }

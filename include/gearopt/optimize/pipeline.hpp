@@ -31,6 +31,9 @@ enum class PolishKind { automatic, minimax, bobyqa, none };  ///< automatic: min
     return c;
 }
 
+/// The automatic hop_fraction of a problem with a curve (tuned on case D, seeds 1-60; README).
+inline constexpr double kAutoHopFraction = 0.54;
+
 struct PipelineOptions {
     std::size_t budget = 1000;         ///< exact evaluations in all
     /// Share of the surrogate GA phase, [0, 0.9] (0 = none), or -1 = automatic: none if the problem has a
@@ -45,6 +48,18 @@ struct PipelineOptions {
                                        ///< distinct ones (start_separation apart), each to convergence
     double bound_snap = 0.0;           ///< before each polish, coordinates within this scaled distance of a
                                        ///< bound are tried on it (greedy, <= d exact evaluations); 0 = off
+    /// Basin hopping after the CMA-ES phase (docs/theory.md, basin hopping): the share of the budget spent
+    /// perturbing the best design and polishing it (a coarse polish that stops at hop_min_radius), again
+    /// and again, keeping a result only if it is better (monotonic basin hopping); then final_fraction of
+    /// the budget polishes the best to convergence. The CMA-ES phase gets what the GA, the hops and the
+    /// final polish leave. 0 = off (CMA-ES, then polish_fraction for the polish, as before); -1 =
+    /// automatic: kAutoHopFraction for a problem with a curve (minimax polish), off otherwise.
+    double hop_fraction = -1.0;
+    double hop_step = 0.15;            ///< perturbation: uniform in +-hop_step (scaled units) per coordinate
+    std::size_t hop_coordinates = 8;   ///< coordinates perturbed per hop (a random subset), >= 1
+    double hop_min_radius = 1e-3;      ///< the coarse polish of a hop stops below this trust radius
+    std::size_t hop_evaluations = 200; ///< at most this many exact evaluations per hop
+    double final_fraction = 0.06;      ///< share kept for the fine polish of the best (with basin hopping)
     SurrogateGaOptions surrogate;      ///< n_iter set from the budget; seed and threads from here
     /// max_evaluations, starts, seed and threads set here. The pipeline's CMA-ES population is 20 (not
     /// CMA-ES's 4 + 3 ln d = 10): better on case D at 1000 evaluations, seeds 1-15 and 101-115 (README).
@@ -65,6 +80,8 @@ struct PipelineResult {
     std::size_t ga_evaluations = 0, global_evaluations = 0, polish_evaluations = 0;
     double ga_best = 0.0, global_best = 0.0;  ///< best after the GA / the CMA-ES phase
     std::size_t cmaes_runs = 0;
+    std::size_t hops = 0, hops_improved = 0;  ///< basin-hopping perturbations, and those that found a better design
+    std::size_t hop_evaluations = 0;
     std::string polish_used;                  ///< "minimax", "bobyqa" or "none"
     std::string polish_stop_reason;
     GaResult ga;                              ///< the surrogate GA's run (empty history if skipped)
