@@ -5,6 +5,7 @@
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
+#include <gearopt/io/geometry_report.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 
@@ -37,12 +38,7 @@ inline contact::MeshModelBuild build_model(std::string_view command, const PairG
     return contact::build_mesh_model(g, settings);
 }
 
-/// The K-chart plot (deviation from the involute against roll angle, pinion and gear) of `points`.
-inline io::PlotSpec kchart_plot(const std::vector<KChartPoint>& points, std::string title) {
-    io::PlotSpec k{std::move(title), "roll angle [deg]", "deviation from the involute [um]", {}, false, false, false, "", 900, 500};
-    k.series = {{"pinion", {}, {}, "lines lw 2"}, {"gear", {}, {}, "lines lw 2"}};
-    for (const auto& p : points) k.series[p.gear_index].x.push_back(p.roll_deg), k.series[p.gear_index].y.push_back(-p.relief_um);
-    return k;
-}
+/// The K-chart plot of io/ (shared with `gearopt optimize`).
+using io::kchart_plot;
 
 }  // namespace gearopt::app

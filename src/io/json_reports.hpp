@@ -10,6 +10,7 @@
 #include <gearopt/contact/stiffness.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
+#include <gearopt/geometry/run.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/harris_report.hpp>
 #include <gearopt/io/report.hpp>
@@ -24,6 +25,9 @@ namespace gearopt::io {
 
 /// The geometry object of geometry.json / ste.json (contract "geometry").
 nlohmann::json geometry_json(const PairGeometry& g);
+
+/// geometry.json: the geometry object, the relief object and `config` (the case file read).
+nlohmann::json to_json(const GeometrySummary& s, const std::string& config);
 
 /// Relief design as JSON (roll angles in degrees, root_end_roll_deg = start of active profile).
 nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
