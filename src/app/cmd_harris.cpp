@@ -6,11 +6,10 @@
 #include "commands.hpp"
 #include "common.hpp"
 
-#include <gearopt/contact/load_range.hpp>
+#include <gearopt/contact/harris.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/harris_report.hpp>
 #include <gearopt/io/output.hpp>
-#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <algorithm>
 #include <chrono>
@@ -19,7 +18,7 @@
 namespace gearopt::app {
 
 namespace {
-struct HarrisOptions {
+struct HarrisCommandOptions {
     std::string config;
     std::vector<std::string> relief, compare;
     double from = 0.1, to = 1.5;
@@ -29,64 +28,52 @@ struct HarrisOptions {
 };
 
 /// The designs of the map: the unmodified pair first, then the config's relief, then every file given.
-std::vector<io::HarrisDesign> designs_of(const HarrisOptions& o, const io::Case& c) {
-    std::vector<io::HarrisDesign> d;
-    d.push_back({"unmodified", "no relief", no_relief(c.geometry), {}});
-    if (c.config.relief.given) d.push_back({"config relief", o.config, c.relief, {}});
+std::vector<NamedRelief> designs_of(const HarrisCommandOptions& o, const io::Case& c) {
+    std::vector<NamedRelief> d;
+    d.push_back({"unmodified", "no relief", no_relief(c.geometry)});
+    if (c.config.relief.given) d.push_back({"config relief", o.config, c.relief});
     std::vector<std::string> files = o.relief;
     files.insert(files.end(), o.compare.begin(), o.compare.end());
     for (const auto& f : files) {
         std::string name = f;
         for (int n = 2; std::any_of(d.begin(), d.end(), [&](const auto& x) { return x.name == name; }); ++n)
             name = f + " (" + std::to_string(n) + ")";
-        d.push_back({name, f, io::load_relief_file(f, c.geometry, o.config), {}});
+        d.push_back({name, f, io::load_relief_file(f, c.geometry, o.config)});
     }
     return d;
 }
 
-int run_harris(const HarrisOptions& o) {
+int run_harris_command(const HarrisCommandOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     io::Case c = io::load_case(o.config);
     require_analysable(c.geometry, o.config);
     contact::EvaluatorSettings settings = io::read_evaluator_settings(c.config);
     if (o.no_cache) settings.use_cache = false;
-    const double T = c.config.pair.torque_Nmm;
-    const std::vector<double> torques =
-        contact::torque_levels(T, o.from, o.to, o.steps, "gearopt harris", "--from", "--to", "--steps");
-    std::vector<io::HarrisDesign> designs = designs_of(o, c);
+    contact::HarrisOptions options;
+    options.design_torque_Nmm = c.config.pair.torque_Nmm;
+    options.from = o.from, options.to = o.to, options.steps = o.steps;
+    options.validate("gearopt harris", "--from", "--to", "--steps");
+    const std::vector<NamedRelief> designs = designs_of(o, c);
     print_warnings(c.geometry);
     io::OutputDir out = open_output(o.out, "harris");
 
-    const contact::MeshModelBuild build = build_model("harris", c.geometry, settings);
-    const contact::MeshModel& model = *build.model;
-    const int harmonics = std::min(7, (settings.contact.positions - 1) / 2);
-    const auto ts = std::chrono::steady_clock::now();
-    for (auto& d : designs) d.levels = contact::load_line(model, d.relief, torques, harmonics, d.name);
-    const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
-
-    std::cout << io::harris_table(designs, T);
-    nlohmann::json j = io::harris_json(designs, c.geometry, T);
-    j["config"] = o.config;
-    j["warnings"] = c.geometry.warnings;
-    j["positions"] = settings.contact.positions;
-    j["timing"] = {{"compliance_s", build.compliance_seconds},
-                   {"compliance_cached", build.compliance_cached},
-                   {"contact_solves_s", solve_s},
-                   {"total_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
-    io::write_text(out.file("harris.json"), j.dump(2) + "\n");
-    io::write_text(out.file("harris.csv"), io::harris_csv(designs, T));
-    io::write_plot(out.file("harris"), io::harris_plot(designs, T));
+    const contact::HarrisSummary s = contact::run_harris(build_model("harris", c.geometry, settings), designs, options);
+    std::cout << io::harris_table(s);
+    const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    io::write_text(out.file("harris.json"), io::harris_json_text(s, o.config, total_s));
+    io::write_text(out.file("harris.csv"), io::harris_csv(s));
+    io::write_plot(out.file("harris"), io::harris_plot(s));
     const auto dir = out.commit();
-    std::cout << "\n" << designs.size() << " design(s) x " << torques.size() << " loads in " << io::num(solve_s, 3)
-              << " s (compliance " << io::num(build.compliance_seconds, 3) << " s"
-              << (build.compliance_cached ? ", cached" : "") << ")\nwrote " << dir.string()
+    std::cout << "\n" << s.designs.size() << " design(s) x " << s.torques.size() << " loads in "
+              << io::num(s.contact_solves_s, 3) << " s (compliance " << io::num(s.compliance_s, 3) << " s"
+              << (s.compliance_cached ? ", cached" : "") << ")\nwrote " << dir.string()
               << "/{harris.json, harris.csv, harris.svg}\n";
     return 0;
 }
 }  // namespace
 
 Command register_harris(CLI::App& app) {
-    auto o = std::make_shared<HarrisOptions>();
+    auto o = std::make_shared<HarrisCommandOptions>();
     auto* sub = app.add_subcommand(
         "harris", "Harris map: STE peak-to-peak (of the curve), mean and harmonics against load for the unmodified pair "
                   "and every design given, on one FE compliance (the contact is solved at each load)");
@@ -101,7 +88,7 @@ Command register_harris(CLI::App& app) {
     sub->add_option("--steps", o->steps, "number of loads, both ends included (default 15)");
     sub->add_flag("--no-cache", o->no_cache, "recompute the FE compliance even if a cached copy exists");
     add_out_option(sub, o->out);
-    return {sub, [o] { return run_harris(*o); }};
+    return {sub, [o] { return run_harris_command(*o); }};
 }
 
 }  // namespace gearopt::app

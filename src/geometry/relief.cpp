@@ -141,4 +141,9 @@ std::vector<KChartPoint> kchart(const ReliefDesign& d, const PairGeometry& g, in
     return out;
 }
 
+void replace_relief_warnings(PairGeometry& g, const ReliefDesign& d) {
+    std::erase_if(g.warnings, [](const std::string& w) { return w.rfind("relief.", 0) == 0; });
+    for (auto& w : relief_warnings(d, g, "relief")) g.warnings.push_back(std::move(w));
+}
+
 }  // namespace gearopt

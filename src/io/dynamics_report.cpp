@@ -63,15 +63,6 @@ const char* region_colour(std::size_t d) { return d == 0 ? "#f4a582" : "#92c5de"
 
 }  // namespace
 
-dyn::SweepOptions DynamicsSettings::sweep_options() const {
-    dyn::SweepOptions o;
-    o.omega_min = from;
-    o.omega_max = to;
-    o.points = steps + 1;
-    o.direction = direction;
-    return o;
-}
-
 dyn::SweepDirection parse_sweep_direction(const std::string& text, const std::string& where, const std::string& key) {
     if (text == "backward") return dyn::SweepDirection::backward;
     if (text == "forward") return dyn::SweepDirection::forward;
@@ -79,8 +70,8 @@ dyn::SweepDirection parse_sweep_direction(const std::string& text, const std::st
     throw input_error(where, key, "\"" + text + "\"", "the rule: one of backward, forward, both");
 }
 
-DynamicsSettings read_dynamics_settings(const CaseConfig& config) {
-    DynamicsSettings s;
+dyn::DynamicsOptions read_dynamics_settings(const CaseConfig& config) {
+    dyn::DynamicsOptions s;
     const toml::table* t = document_of(config)["dynamics"].as_table();
     if (!t) {
         if (document_of(config).contains("dynamics"))
@@ -99,45 +90,14 @@ DynamicsSettings read_dynamics_settings(const CaseConfig& config) {
         r.integer_or("steps", s.steps, [](long long v) { return v >= 2 && v <= 100000; }, "2 <= steps <= 100000"));
     s.direction = parse_sweep_direction(r.string_or("direction", "backward"), config.path, "dynamics.direction");
     r.finish();
-    validate_dynamics_settings(s, config.path, [](const std::string& k) { return "dynamics." + k; });
+    s.validate(config.path, [](const std::string& k) { return "dynamics." + k; });
     return s;
 }
 
-void validate_dynamics_settings(const DynamicsSettings& s, const std::string& where,
-                                const std::function<std::string(const std::string&)>& key) {
-    require(s.samples >= 8 && s.samples <= 4096, where, key("samples"), s.samples,
-            "the rule: 8 <= samples <= 4096 (mesh positions of the STE evaluation)");
-    require(s.harmonics >= 0, where, key("harmonics"), s.harmonics, "the rule: harmonics >= 1");
-    require(s.kept_harmonics() <= (s.samples - 1) / 2, where, key("harmonics"), s.harmonics,
-            "the rule: harmonics <= (samples - 1)/2 = " + std::to_string((s.samples - 1) / 2) +
-                " (what " + std::to_string(s.samples) + " samples resolve)");
-    require(std::isfinite(s.lambda_per_m) && s.lambda_per_m > 0, where, key("lambda_per_m"), s.lambda_per_m,
-            "the rule: lambda_per_m > 0");
-    require(std::isfinite(s.from) && s.from > 0, where, key("from"), s.from, "the rule: from > 0");
-    require(std::isfinite(s.to) && s.to > s.from, where, key("to"), s.to,
-            "the rule: to > from = " + num(s.from, 6));
-    require(s.steps >= 2 && s.steps <= 100000, where, key("steps"), s.steps, "the rule: 2 <= steps <= 100000");
-}
-
-dyn::GearPairData gear_pair_data(const PairGeometry& g, const PairInput& pair, std::vector<double> stiffness_N_per_m,
-                                 const DynamicsSettings& s) {
-    dyn::GearPairData d;
-    d.mesh_stiffness_N_per_m = std::move(stiffness_N_per_m);
-    d.harmonics = s.kept_harmonics();
-    d.base_radius_pinion_mm = g.pinion.rb;
-    d.base_radius_gear_mm = g.gear.rb;
-    d.inertia_pinion_kg_m2 = g.pinion.inertia;
-    d.inertia_gear_kg_m2 = g.gear.inertia;
-    d.pinion_torque_N_mm = pair.torque_Nmm;
-    d.backlash_mm = g.backlash_loa;
-    d.damping_ratio = pair.damping_ratio;
-    d.smoothing_lambda_per_m = s.lambda_per_m;
-    d.backside_phase_rad = g.backside_phase;
-    return d;
-}
-
-nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
-                             const DynamicsSettings& s) {
+nlohmann::json to_json(const dyn::DynamicsSummary& summary, const std::string& config, double total_s) {
+    const auto& designs = summary.designs;
+    const PairGeometry& g = summary.geometry;
+    const dyn::DynamicsOptions& s = summary.options;
     nlohmann::json j;
     const auto& base = designs.front().model;
     j["omega_n_rad_s"] = base.scales().natural_frequency_rad_s;
@@ -225,10 +185,21 @@ nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const P
                                       {"ptp_after", jp.ptp_after}});
         }
     }
+    j["config"] = config;
+    j["warnings"] = g.warnings;
+    j["timing"] = {{"compliance_s", summary.compliance_s},
+                   {"compliance_cached", summary.compliance_cached},
+                   {"sweep_wall_s", summary.sweep_s},
+                   {"total_s", total_s}};
     return j;
 }
 
-std::string dynamics_csv(const std::vector<DesignDynamics>& designs) {
+std::string dynamics_json_text(const dyn::DynamicsSummary& s, const std::string& config, double total_s) {
+    return to_json(s, config, total_s).dump(2) + "\n";
+}
+
+std::string dynamics_csv(const dyn::DynamicsSummary& summary) {
+    const auto& designs = summary.designs;
     CsvTable t;
     t.header = {"design", "direction", "ratio", "mesh_frequency_Hz", "x_max_over_b", "x_min_over_b",
                 "x_mean_over_b", "x_rms_over_b", "dte_peak_to_peak_um", "period_T", "status", "contact_loss",
@@ -247,7 +218,9 @@ std::string dynamics_csv(const std::vector<DesignDynamics>& designs) {
     return t.str();
 }
 
-std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const DynamicsSettings& s) {
+std::string dynamics_report(const dyn::DynamicsSummary& summary) {
+    const auto& designs = summary.designs;
+    const dyn::DynamicsOptions& s = summary.options;
     std::ostringstream o;
     const auto& p0 = designs.front().model.parameters();
     o << "gearopt dynamics: 1-DOF model (paper eqs. 1-11), " << s.samples << " stiffness samples, " << s.kept_harmonics()
@@ -310,7 +283,8 @@ std::string dynamics_summary(const std::vector<DesignDynamics>& designs, const D
     return o.str();
 }
 
-PlotSpec amplitude_frequency_plot(const std::vector<DesignDynamics>& designs) {
+PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& summary) {
+    const auto& designs = summary.designs;
     PlotSpec spec{"Amplitude-frequency diagram: max and min of x/b (shaded: contact loss; red points: period >= 2)",
                   "omega_m / omega_n", "x / b", {}, false, false, false, "", 1000, 650};
     std::ostringstream extra;
@@ -348,7 +322,8 @@ PlotSpec amplitude_frequency_plot(const std::vector<DesignDynamics>& designs) {
     return spec;
 }
 
-PlotSpec mesh_stiffness_plot(const std::vector<DesignDynamics>& designs) {
+PlotSpec mesh_stiffness_plot(const dyn::DynamicsSummary& summary) {
+    const auto& designs = summary.designs;
     PlotSpec spec{"Mesh stiffness over one mesh cycle (k = W/STE)", "mesh cycle (t omega_m / 2 pi)",
                   "k [N/um]", {}, false, false, false, "set xrange [0:1]", 900, 500};
     for (std::size_t k = 0; k < designs.size(); ++k) {
@@ -370,7 +345,8 @@ PlotSpec mesh_stiffness_plot(const std::vector<DesignDynamics>& designs) {
     return spec;
 }
 
-PlotSpec stiffness_spectrum_plot(const std::vector<DesignDynamics>& designs) {
+PlotSpec stiffness_spectrum_plot(const dyn::DynamicsSummary& summary) {
+    const auto& designs = summary.designs;
     PlotSpec spec{"Mesh stiffness spectrum", "harmonic of the mesh frequency", "k_j / k_0", {}, false, false, false,
                   "", 900, 500};
     const double width = designs.size() > 1 ? 0.35 : 0.6;

@@ -12,18 +12,11 @@
 
 namespace gearopt::io {
 
-namespace {
-/// Index of the smallest and of the largest peak-to-peak of a line.
-std::pair<size_t, size_t> extremes(const std::vector<contact::LoadLevel>& l) {
-    auto by_pp = [](const contact::LoadLevel& a, const contact::LoadLevel& b) { return a.peak_to_peak_um < b.peak_to_peak_um; };
-    return {static_cast<size_t>(std::min_element(l.begin(), l.end(), by_pp) - l.begin()),
-            static_cast<size_t>(std::max_element(l.begin(), l.end(), by_pp) - l.begin())};
-}
-}  // namespace
-
-nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairGeometry& g, double design_torque_Nmm) {
+nlohmann::json to_json(const contact::HarrisSummary& s, const std::string& config, double total_s) {
+    const PairGeometry& g = s.geometry();
+    const double design_torque_Nmm = s.design_torque_Nmm;
     nlohmann::json ds = nlohmann::json::array();
-    for (const auto& d : designs) {
+    for (const auto& d : s.designs) {
         nlohmann::json t = nlohmann::json::array(), f = t, pp = t, spp = t, mean = t, ho = t, harm = t;
         for (const auto& l : d.levels) {
             t.push_back(l.torque_Nmm);
@@ -34,7 +27,7 @@ nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairG
             ho.push_back(l.harmonic_objective_um);
             harm.push_back(l.harmonics_um);
         }
-        const auto [lo, hi] = extremes(d.levels);
+        const std::size_t lo = d.min_level, hi = d.max_level;
         ds.push_back({{"name", d.name},
                       {"source", d.source},
                       {"relief", relief_json(d.relief, g)},
@@ -50,10 +43,26 @@ nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairG
                       {"max_peak_to_peak_um", d.levels[hi].peak_to_peak_um},
                       {"max_at_torque_Nmm", d.levels[hi].torque_Nmm}});
     }
-    return {{"design_torque_Nmm", design_torque_Nmm}, {"geometry", geometry_json(g)}, {"designs", ds}};
+    return {{"design_torque_Nmm", design_torque_Nmm},
+            {"geometry", geometry_json(g)},
+            {"designs", ds},
+            {"config", config},
+            {"warnings", g.warnings},
+            {"positions", s.positions},
+            {"timing",
+             {{"compliance_s", s.compliance_s},
+              {"compliance_cached", s.compliance_cached},
+              {"contact_solves_s", s.contact_solves_s},
+              {"total_s", total_s}}}};
 }
 
-std::string harris_csv(const std::vector<HarrisDesign>& designs, double design_torque_Nmm) {
+std::string harris_json_text(const contact::HarrisSummary& s, const std::string& config, double total_s) {
+    return to_json(s, config, total_s).dump(2) + "\n";
+}
+
+std::string harris_csv(const contact::HarrisSummary& s) {
+    const auto& designs = s.designs;
+    const double design_torque_Nmm = s.design_torque_Nmm;
     CsvTable t;
     t.header = {"design", "torque_Nmm", "torque_fraction", "peak_to_peak_um", "sampled_peak_to_peak_um", "mean_um",
                 "harmonic_objective_um"};
@@ -72,7 +81,9 @@ std::string harris_csv(const std::vector<HarrisDesign>& designs, double design_t
     return t.str();
 }
 
-PlotSpec harris_plot(const std::vector<HarrisDesign>& designs, double design_torque_Nmm) {
+PlotSpec harris_plot(const contact::HarrisSummary& summary) {
+    const auto& designs = summary.designs;
+    const double design_torque_Nmm = summary.design_torque_Nmm;
     PlotSpec p{"Harris map: STE peak-to-peak against load", "pinion torque [N m]", "STE peak-to-peak (of the curve) [um]",
                {}, false, false, false, "", 900, 550};
     const std::string x = num(1e-3 * design_torque_Nmm, 8);
@@ -87,7 +98,9 @@ PlotSpec harris_plot(const std::vector<HarrisDesign>& designs, double design_tor
     return p;
 }
 
-std::string harris_table(const std::vector<HarrisDesign>& designs, double design_torque_Nmm) {
+std::string harris_table(const contact::HarrisSummary& s) {
+    const auto& designs = s.designs;
+    const double design_torque_Nmm = s.design_torque_Nmm;
     std::ostringstream o;
     char b[256];
     o << "gearopt harris: STE peak-to-peak (of the curve) against load [um]; design torque "
@@ -112,7 +125,7 @@ std::string harris_table(const std::vector<HarrisDesign>& designs, double design
     o << "\n";
     for (size_t k = 0; k < designs.size(); ++k) {
         const auto& d = designs[k];
-        const auto [lo, hi] = extremes(d.levels);
+        const std::size_t lo = d.min_level, hi = d.max_level;
         std::snprintf(b, sizeof b, "  %-12s min %.4f um at %.2f N m (%.3f x design), max %.4f um at %.2f N m  [%s]\n",
                       k == 0 ? "unmodified" : ("design " + std::to_string(k)).c_str(), d.levels[lo].peak_to_peak_um,
                       1e-3 * d.levels[lo].torque_Nmm, d.levels[lo].torque_Nmm / design_torque_Nmm,

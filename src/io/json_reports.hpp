@@ -7,6 +7,7 @@
 #pragma once
 
 #include <gearopt/contact/ltca.hpp>
+#include <gearopt/contact/ste_run.hpp>
 #include <gearopt/contact/stiffness.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
@@ -35,19 +36,16 @@ nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
 /// Parses a JSON file (a result.json); a missing file or bad JSON is an InputError naming the file.
 nlohmann::json read_json_file(const std::string& path);
 
-/// ste.json (contract "ste").
-nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
-                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t);
+/// ste.json (contract "ste"): the run, `config` (the case file read) and the geometry's warnings.
+nlohmann::json to_json(const contact::SteRunSummary& s, const std::string& config);
 
 /// The tooth-pair stiffness block of ste.json; `model` is empty at zero torque (nothing carries load).
 nlohmann::json stiffness_json(const std::optional<contact::ToothPairStiffness>& model, const contact::IsoStiffness& iso);
 
-/// harris.json: design_torque_Nmm, the levels and per design the arrays of torque_Nmm, peak_to_peak_um,
-/// mean_um, harmonic_objective_um, harmonics_um and where its peak-to-peak is smallest and largest.
-nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairGeometry& g, double design_torque_Nmm);
+/// harris.json (see io/harris_report.hpp); `total_s`: the command's wall time.
+nlohmann::json to_json(const contact::HarrisSummary& s, const std::string& config, double total_s);
 
-/// dynamics.json (contract "dynamics").
-nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
-                             const DynamicsSettings& s);
+/// dynamics.json (contract "dynamics"; see io/dynamics_report.hpp); `total_s`: the command's wall time.
+nlohmann::json to_json(const dyn::DynamicsSummary& s, const std::string& config, double total_s);
 
 }  // namespace gearopt::io

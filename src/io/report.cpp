@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -169,8 +170,13 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
 
 namespace gearopt::io {
 
-nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
-                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t) {
+nlohmann::json to_json(const contact::SteRunSummary& run, const std::string& config) {
+    const contact::MeshModel& model = *run.model;
+    const ReliefDesign& relief = run.relief;
+    const double torque_Nmm = run.torque_Nmm;
+    const contact::SteEvaluation& e = run.evaluation;
+    const contact::SteSummary& s = run.ste;
+    const contact::SteTiming& t = run.timing;
     const PairGeometry& g = model.geometry();
     nlohmann::json harm = nlohmann::json::array(), phases = nlohmann::json::array();
     for (const auto& h : s.harmonics_um) harm.push_back(h.amplitude), phases.push_back(h.phase);
@@ -231,7 +237,14 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
              {{"compliance_s", t.compliance_s},
               {"compliance_cached", t.compliance_cached},
               {"evaluation_ms", t.evaluation_ms},
-              {"evaluation_repeats", t.evaluation_repeats}}}};
+              {"evaluation_repeats", t.evaluation_repeats}}},
+            {"tooth_pair_stiffness", stiffness_json(run.pair_stiffness, run.iso)},
+            {"config", config},
+            {"warnings", g.warnings}};
+}
+
+std::string ste_json_text(const contact::SteRunSummary& s, const std::string& config) {
+    return to_json(s, config).dump(2) + "\n";
 }
 
 std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e) {
@@ -279,8 +292,10 @@ SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation
     return c;
 }
 
-std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t) {
-    const PairGeometry& g = model.geometry();
+std::string ste_report(const contact::SteRunSummary& run) {
+    const contact::SteSummary& s = run.ste;
+    const contact::SteTiming& t = run.timing;
+    const PairGeometry& g = run.geometry();
     std::ostringstream o;
     char b[200];
     auto put = [&](const char* label, double v, const char* unit, int prec = 4) {
@@ -315,6 +330,56 @@ std::string ste_report(const contact::MeshModel& model, const contact::SteSummar
     put("compliance (both gears)", t.compliance_s, t.compliance_cached ? "s (cached)" : "s (computed)", 3);
     put("one evaluation (median)", t.evaluation_ms, "ms", 3);
     return o.str();
+}
+
+PlotSpec ste_plot(const contact::SteRunSummary& run) {
+    const contact::MeshModel& model = *run.model;
+    const contact::SteEvaluation& e = run.evaluation;
+    PlotSpec ste{"Static transmission error over one mesh cycle", "pinion roll angle [deg]",
+                 "STE on the line of action [um]", {}, false, false, false, "", 900, 500};
+    const SteCurve sc = ste_curve(model, e);
+    Series curve{"STE (p-p " + num(run.ste.peak_to_peak_um, 4) + " um)", sc.roll_deg, sc.ste_um, "lines lw 2"};
+    Series samples{std::to_string(e.positions.size()) + " mesh positions", {}, {}, "points pt 7 ps 0.5"};
+    for (size_t i = 0; i < e.positions.size(); ++i) {
+        samples.x.push_back(model.pinion_roll(static_cast<int>(i)) * kDegPerRad);
+        samples.y.push_back(e.positions[i].ste_um);
+    }
+    Series located{"located profile ends, contact changes, extrema", {}, {}, "points pt 6 ps 1.2 lw 2"};
+    for (const auto& p : e.curve_points)
+        located.x.push_back(p.L0 / model.geometry().pinion.rb * kDegPerRad), located.y.push_back(1e3 * p.ste_mm);
+    ste.series = {curve, samples};
+    if (!located.x.empty()) ste.series.push_back(located);
+    return ste;
+}
+
+PlotSpec load_sharing_plot(const contact::SteRunSummary& run) {
+    const contact::MeshModel& model = *run.model;
+    const contact::SteEvaluation& e = run.evaluation;
+    PlotSpec load{"Load sharing", "pinion roll angle of pair 0 [deg]", "share of the load T1/r_b1", {}, false, false,
+                  false, "set yrange [0:1.05]", 900, 500};
+    std::map<int, Series> pairs;
+    for (size_t i = 0; i < e.positions.size(); ++i) {
+        const auto& cands = model.positions()[i].candidates;
+        for (size_t k = 0; k < cands.size(); ++k) {
+            auto& sr = pairs[cands[k].pair];
+            sr.title = "pair " + std::to_string(cands[k].pair);
+            sr.style = "lines lw 2";
+            sr.x.push_back(model.pinion_roll(static_cast<int>(i)) * kDegPerRad);
+            sr.y.push_back(e.total_load_N > 0 ? e.positions[i].loads_N[k] / e.total_load_N : 0.0);
+        }
+    }
+    for (auto& [n, sr] : pairs) load.series.push_back(sr);
+    return load;
+}
+
+PlotSpec ste_spectrum_plot(const contact::SteRunSummary& run) {
+    PlotSpec spec{"STE spectrum", "harmonic of the mesh frequency", "amplitude [um]", {}, false, false, false,
+                  "set boxwidth 0.6\nset style fill solid 0.7\nset xtics 1", 900, 500};
+    Series bars{"STE harmonics", {}, {}, "boxes"};
+    const auto& h = run.ste.harmonics_um;
+    for (size_t j = 0; j < h.size(); ++j) bars.x.push_back(j + 1.0), bars.y.push_back(h[j].amplitude);
+    spec.series.push_back(bars);
+    return spec;
 }
 
 }  // namespace gearopt::io

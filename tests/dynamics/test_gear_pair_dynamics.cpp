@@ -1,4 +1,4 @@
-// The dynamic check of a configured gear pair (io/dynamics_report.hpp): the [dynamics] settings, the
+// The dynamic check of a configured gear pair (dynamics/run.hpp, io/dynamics_report.hpp): the [dynamics] settings, the
 // model data from the case (eqs. 2, 3, 10 with the paper pair's Table 2 values), the mesh stiffness from
 // the exact evaluator, and the serialised sweep (contract keys, CSV units, summary).
 #include <catch2/catch.hpp>
@@ -7,6 +7,7 @@
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/contact/ste_analysis.hpp>
+#include <gearopt/dynamics/run.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
@@ -35,7 +36,7 @@ std::vector<double> two_level_stiffness(int n, double k_single = 2.5e8, double k
 
 TEST_CASE("dynamics settings: defaults as the paper, keys read strictly, combinations checked", "[exact]") {
     test::TempDir tmp;
-    const io::DynamicsSettings d = io::read_dynamics_settings(paper_case(tmp).config);
+    const dyn::DynamicsOptions d = io::read_dynamics_settings(paper_case(tmp).config);
     CHECK(d.samples == 15);
     CHECK(d.kept_harmonics() == 7);
     CHECK(d.lambda_per_m == 1e8);
@@ -48,7 +49,7 @@ TEST_CASE("dynamics settings: defaults as the paper, keys read strictly, combina
     CHECK(o.grid().front() == Approx(0.3));
     CHECK(o.grid().back() == Approx(2.5));
 
-    const io::DynamicsSettings s = io::read_dynamics_settings(
+    const dyn::DynamicsOptions s = io::read_dynamics_settings(
         paper_case(tmp, "[dynamics]\nsamples = 64\nlambda_per_m = 1e9\nfrom = 0.5\nto = 2.0\nsteps = 30\n"
                         "direction = \"both\"\n").config);
     CHECK(s.samples == 64);
@@ -79,9 +80,9 @@ TEST_CASE("dynamics settings: defaults as the paper, keys read strictly, combina
 TEST_CASE("model data of the paper pair: m_e and preload and 2b and back-side phase from the case", "[closed-form]") {
     test::TempDir tmp;
     const io::Case c = paper_case(tmp);
-    io::DynamicsSettings s;
+    dyn::DynamicsOptions s;
     const auto k = two_level_stiffness(15);
-    const dyn::GearPairData d = io::gear_pair_data(c.geometry, c.config.pair, k, s);
+    const dyn::GearPairData d = dyn::gear_pair_data(c.geometry, c.config.pair, k, s);
     CHECK(d.base_radius_pinion_mm == Approx(39.467).margin(2e-3));
     CHECK(d.base_radius_gear_mm == Approx(60.610).margin(2e-3));
     CHECK(d.inertia_pinion_kg_m2 == 0.0008076);
@@ -109,21 +110,22 @@ TEST_CASE("model data of the paper pair: m_e and preload and 2b and back-side ph
 TEST_CASE("dynamics.json and sweep.csv and the summary of a short synthetic sweep", "[exact]") {
     test::TempDir tmp;
     const io::Case c = paper_case(tmp);
-    io::DynamicsSettings s;
+    dyn::DynamicsOptions s;
     s.from = 0.9;
     s.to = 1.1;
     s.steps = 4;
     s.direction = dyn::SweepDirection::both;
-    std::vector<io::DesignDynamics> designs;
+    dyn::DynamicsSummary summary{c.geometry, s, {}, 0.0, false, 0.0};
+    auto& designs = summary.designs;
     for (const char* name : {"baseline", "compare"}) {
         const auto k = std::string(name) == "baseline" ? two_level_stiffness(15) : two_level_stiffness(15, 3.0e8, 3.4e8);
-        dyn::GearDynamicModel m(io::gear_pair_data(c.geometry, c.config.pair, k, s));
+        dyn::GearDynamicModel m(dyn::gear_pair_data(c.geometry, c.config.pair, k, s));
         designs.push_back({name, "test", c.relief, 1.0, k, m, {}});
     }
     auto sweeps = dyn::run_sweeps({designs[0].model, designs[1].model}, s.sweep_options(), 1);
     for (std::size_t i = 0; i < 2; ++i) designs[i].sweeps = sweeps[i];
 
-    const nlohmann::json j = io::dynamics_json(designs, c.geometry, s);
+    const nlohmann::json j = io::to_json(summary, "case.toml", 0.0);
     for (const char* key : {"omega_n_rad_s", "b_mm", "sweeps", "period_doubling", "contact_loss_ranges"})
         CHECK(j.contains(key));
     REQUIRE(j["sweeps"].size() == 4);
@@ -138,14 +140,14 @@ TEST_CASE("dynamics.json and sweep.csv and the summary of a short synthetic swee
     CHECK(j["omega_n_rad_s"].get<double>() == Approx(designs[0].model.scales().natural_frequency_rad_s));
     for (const auto& r : j["contact_loss_ranges"]) CHECK(r["from"].is_number());
 
-    const std::string csv = io::dynamics_csv(designs);
+    const std::string csv = io::dynamics_csv(summary);
     CHECK_THAT(csv, Contains("design,direction,ratio,mesh_frequency_Hz,x_max_over_b,x_min_over_b"));
     CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 4 * 5);
-    const std::string text = io::dynamics_summary(designs, s);
+    const std::string text = io::dynamics_report(summary);
     CHECK_THAT(text, Contains("baseline") && Contains("compare vs baseline") && Contains("forward sweep") &&
                          Contains("period doubling") && Contains("largest amplitudes"));
     // The diagram holds max and min of every sweep.
-    CHECK(io::amplitude_frequency_plot(designs).series.size() >= 8);
+    CHECK(io::amplitude_frequency_plot(summary).series.size() >= 8);
 }
 
 TEST_CASE("paper pair: the exact evaluator's mesh stiffness drives the model (omega_n as gearopt ste)", "[cross-check]") {
@@ -159,7 +161,7 @@ TEST_CASE("paper pair: the exact evaluator's mesh stiffness drives the model (om
     const contact::SteSummary sum = contact::summarize(*build.model, e, 7);
     std::vector<double> k;
     for (double v : sum.stiffness.samples_n_per_mm) k.push_back(1e3 * v);
-    const dyn::GearDynamicModel m(io::gear_pair_data(c.geometry, c.config.pair, k, io::DynamicsSettings{}));
+    const dyn::GearDynamicModel m(dyn::gear_pair_data(c.geometry, c.config.pair, k, dyn::DynamicsOptions{}));
     CHECK(m.scales().natural_frequency_rad_s == Approx(sum.omega_n_rad_s).epsilon(1e-9));
     for (int j = 0; j < 7; ++j)
         CHECK(m.scales().stiffness.harmonics[static_cast<std::size_t>(j)].amplitude ==

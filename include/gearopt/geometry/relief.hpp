@@ -55,6 +55,18 @@ void validate_relief(const ReliefDesign& d, const PairGeometry& g, const std::st
 /// deflection of one tooth pair at g.nominal's load. `prefix` names the design in the messages ("relief").
 std::vector<std::string> relief_warnings(const ReliefDesign& d, const PairGeometry& g, const std::string& prefix);
 
+/// A design as a report names it: the analyses of several designs at once (Harris map, dynamic check)
+/// take a list of these.
+struct NamedRelief {
+    std::string name;    ///< its label in tables, plots and JSON (e.g. "unmodified", "baseline")
+    std::string source;  ///< where its relief came from (a file, "config relief", "no relief")
+    ReliefDesign relief;
+};
+
+/// Replaces the design warnings of `g` (those about "relief.*") by the ones of `d` at g.nominal's load: what
+/// a command does when it analyses another design or another torque than the case file's.
+void replace_relief_warnings(PairGeometry& g, const ReliefDesign& d);
+
 /// Where a relief starts, in the form a drawing gives it (ISO 21771 / DIN 3960 terms; docs/theory.md,
 /// profile-modification units): the roll angle ξ_s, the relief length on the line of action (L_Ca from the
 /// tip, L_Cf from the start of active profile, L = r_b Δξ) or the diameter d = 2 r_b sqrt(1 + ξ²) where it

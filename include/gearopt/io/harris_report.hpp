@@ -1,31 +1,28 @@
-// Outputs of `gearopt harris`: harris.csv, the Harris plot and the printed table (harris.json: harris_json in
-// src/io/json_reports.hpp).
+// Outputs of `gearopt harris` from its summary (contact/harris.hpp): harris.json, harris.csv, the Harris
+// plot and the printed table. The JSON is built by to_json in src/io/json_reports.hpp (nlohmann stays out
+// of public headers) and handed out as text.
 #pragma once
 
-#include <gearopt/contact/load_range.hpp>
-#include <gearopt/geometry/gear.hpp>
+#include <gearopt/contact/harris.hpp>
 #include <gearopt/io/plot.hpp>
 
 #include <string>
-#include <vector>
 
 namespace gearopt::io {
 
-/// One line of the Harris map.
-struct HarrisDesign {
-    std::string name;    ///< "unmodified" for the first
-    std::string source;  ///< where the relief came from
-    ReliefDesign relief;
-    std::vector<contact::LoadLevel> levels;
-};
+/// harris.json as written: design_torque_Nmm, the geometry, per design the arrays of torque_Nmm,
+/// peak_to_peak_um, mean_um, harmonic_objective_um, harmonics_um and where its peak-to-peak is smallest
+/// and largest; `config` (the case file read), the geometry's warnings, the positions and the timing
+/// (`total_s`: the command's wall time).
+std::string harris_json_text(const contact::HarrisSummary& s, const std::string& config, double total_s);
 
 /// harris.csv: one row per design and level, units in the column names.
-std::string harris_csv(const std::vector<HarrisDesign>& designs, double design_torque_Nmm);
+std::string harris_csv(const contact::HarrisSummary& s);
 
 /// Peak-to-peak against torque [N m], one line per design, the design torque marked.
-PlotSpec harris_plot(const std::vector<HarrisDesign>& designs, double design_torque_Nmm);
+PlotSpec harris_plot(const contact::HarrisSummary& s);
 
 /// The printed table: peak-to-peak of every design at every level, then each design's minimum and maximum.
-std::string harris_table(const std::vector<HarrisDesign>& designs, double design_torque_Nmm);
+std::string harris_table(const contact::HarrisSummary& s);
 
 }  // namespace gearopt::io

@@ -21,16 +21,14 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
 }  // namespace gearopt::io
 
 #include <gearopt/contact/ltca.hpp>
+#include <gearopt/contact/ste_run.hpp>
+#include <gearopt/io/plot.hpp>
 
 namespace gearopt::io {
 
-/// Timing of an STE run.
-struct SteTiming {
-    double compliance_s = 0;
-    bool compliance_cached = false;
-    double evaluation_ms = 0;  ///< median of repeated complete evaluations
-    int evaluation_repeats = 0;
-};
+/// ste.json as written: the evaluation, its summary, the tooth-pair stiffness, `config` (the case file
+/// read) and the geometry's warnings (built by to_json in src/io/json_reports.hpp).
+std::string ste_json_text(const contact::SteRunSummary& s, const std::string& config);
 
 /// The per-position table of ste.csv.
 std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e);
@@ -46,6 +44,12 @@ struct SteCurve {
 SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation& e);
 
 /// The printed STE report.
-std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t);
+std::string ste_report(const contact::SteRunSummary& s);
+
+/// The plots of `gearopt ste`: the STE curve with its samples and located points, the load sharing of
+/// every pair, the STE spectrum.
+PlotSpec ste_plot(const contact::SteRunSummary& s);
+PlotSpec load_sharing_plot(const contact::SteRunSummary& s);
+PlotSpec ste_spectrum_plot(const contact::SteRunSummary& s);
 
 }  // namespace gearopt::io
