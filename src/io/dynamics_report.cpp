@@ -61,6 +61,39 @@ double max_multiplier_modulus(const dyn::SweepPoint& p) {
 const char* design_colour(std::size_t d) { return d == 0 ? "#8c8c8c" : "#000000"; }
 const char* region_colour(std::size_t d) { return d == 0 ? "#f4a582" : "#92c5de"; }
 
+/// One sweep of dynamics.json: per frequency the statistics of x/b, the period and the classification.
+nlohmann::json sweep_json(const std::string& design, const dyn::Sweep& sw) {
+    nlohmann::json ratio = nlohmann::json::array(), mx = ratio, mn = ratio, mean = ratio, rms = ratio,
+                   frms = ratio, period = ratio, status = ratio, loss = ratio, back = ratio, mu = ratio;
+    for (const auto& p : sw.points) {
+        ratio.push_back(p.omega);
+        mx.push_back(p.stats.x_max);
+        mn.push_back(p.stats.x_min);
+        mean.push_back(p.stats.x_mean);
+        rms.push_back(p.stats.x_rms);
+        frms.push_back(p.stats.fluctuation_rms());
+        period.push_back(p.period);
+        status.push_back(dyn::to_string(p.status));
+        loss.push_back(p.stats.contact_loss);
+        back.push_back(p.stats.backside_impact);
+        mu.push_back(p.multipliers_available ? nlohmann::json(max_multiplier_modulus(p)) : nlohmann::json());
+    }
+    return {{"design", design},
+            {"direction", dyn::to_string(sw.direction)},
+            {"seconds", sw.seconds},
+            {"ratio", ratio},
+            {"max", mx},
+            {"min", mn},
+            {"mean", mean},
+            {"rms", rms},
+            {"fluctuation_rms", frms},
+            {"period", period},
+            {"status", status},
+            {"contact_loss", loss},
+            {"backside_impact", back},
+            {"max_multiplier_modulus", mu}};
+}
+
 }  // namespace
 
 dyn::SweepDirection parse_sweep_direction(const std::string& text, const std::string& where, const std::string& key) {
@@ -140,35 +173,7 @@ nlohmann::json to_json(const dyn::DynamicsSummary& summary, const std::string& c
                                 {"stiffness_harmonics", harm}});
         for (const auto& sw : d.sweeps) {
             const char* dir = dyn::to_string(sw.direction);
-            nlohmann::json ratio = nlohmann::json::array(), mx = ratio, mn = ratio, mean = ratio, rms = ratio,
-                           frms = ratio, period = ratio, status = ratio, loss = ratio, back = ratio, mu = ratio;
-            for (const auto& p : sw.points) {
-                ratio.push_back(p.omega);
-                mx.push_back(p.stats.x_max);
-                mn.push_back(p.stats.x_min);
-                mean.push_back(p.stats.x_mean);
-                rms.push_back(p.stats.x_rms);
-                frms.push_back(p.stats.fluctuation_rms());
-                period.push_back(p.period);
-                status.push_back(dyn::to_string(p.status));
-                loss.push_back(p.stats.contact_loss);
-                back.push_back(p.stats.backside_impact);
-                mu.push_back(p.multipliers_available ? nlohmann::json(max_multiplier_modulus(p)) : nlohmann::json());
-            }
-            j["sweeps"].push_back({{"design", d.name},
-                                   {"direction", dir},
-                                   {"seconds", sw.seconds},
-                                   {"ratio", ratio},
-                                   {"max", mx},
-                                   {"min", mn},
-                                   {"mean", mean},
-                                   {"rms", rms},
-                                   {"fluctuation_rms", frms},
-                                   {"period", period},
-                                   {"status", status},
-                                   {"contact_loss", loss},
-                                   {"backside_impact", back},
-                                   {"max_multiplier_modulus", mu}});
+            j["sweeps"].push_back(sweep_json(d.name, sw));
             auto add = [&](const char* key, const std::vector<dyn::OmegaRange>& rs) {
                 for (const auto& r : rs) j[key].push_back({{"design", d.name}, {"direction", dir}, {"from", r.from}, {"to", r.to}});
             };
