@@ -3,7 +3,8 @@
 // stiffness k = W/STE of each design (exact evaluator, `samples` positions per mesh cycle) drives the 1-DOF
 // model with backlash (eqs. 1–11); frequency sweeps give the amplitude–frequency diagram (Figs. 5–8) with
 // every steady state classified by shooting and Floquet multipliers. Writes dynamics.json, sweep.csv and
-// SVG plots; prints where period doubling, contact loss and the largest amplitudes occur.
+// SVG plots; prints where period doubling, contact loss and the largest amplitudes occur. The figures come
+// from dyn::run_dynamics (dynamics/run.hpp); this file parses, calls, prints and writes.
 #include "commands.hpp"
 #include "common.hpp"
 

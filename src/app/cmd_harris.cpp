@@ -2,7 +2,8 @@
 // [--out DIR]`: the Harris map — STE peak-to-peak (of the curve), mean and harmonics against torque, from
 // F to F times the design torque, for the unmodified pair and every design given. One FE compliance; the
 // contact is solved again at each load (docs/theory.md, profile modifications and load range). Writes
-// harris.json, harris.csv and harris.svg.
+// harris.json, harris.csv and harris.svg. The figures come from contact::run_harris (contact/harris.hpp);
+// this file parses, calls, prints and writes.
 #include "commands.hpp"
 #include "common.hpp"
 

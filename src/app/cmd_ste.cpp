@@ -1,5 +1,6 @@
 // `gearopt ste CONFIG [--relief FILE] [--positions N] [--out DIR]`: the exact evaluator on one design —
-// STE over a mesh cycle, its harmonics, the mesh stiffness and ω_n; ste.json, ste.csv and SVG plots.
+// STE over a mesh cycle, its harmonics, the mesh stiffness and ω_n; ste.json, ste.csv and SVG plots. The
+// figures come from contact::run_ste (contact/ste_run.hpp); this file parses, calls, prints and writes.
 #include "commands.hpp"
 #include "common.hpp"
 
