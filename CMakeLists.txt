@@ -93,7 +93,7 @@ if(GEAROPT_BUILD_TESTS)
   # One batch per stage folder: the files of a stage share their using-declarations, other stages' do not
   # leak into them.
   set(GEAROPT_TEST_SOURCES "")
-  foreach(stage geometry fem contact optimize reliability dynamics io app)
+  foreach(stage common geometry fem contact optimize reliability dynamics io app)
     file(GLOB stage_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${stage}/*.cpp)
     set_source_files_properties(${stage_tests} PROPERTIES UNITY_GROUP ${stage})
     list(APPEND GEAROPT_TEST_SOURCES ${stage_tests})

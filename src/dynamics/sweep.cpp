@@ -3,14 +3,11 @@
 #include "gearopt/dynamics/sweep.hpp"
 
 #include "gearopt/common/error.hpp"
+#include "gearopt/common/parallel.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 namespace gearopt::dyn {
 
@@ -108,27 +105,12 @@ std::vector<std::vector<Sweep>> run_sweeps(const std::vector<GearDynamicModel>& 
     const std::vector<SweepDirection> dirs = directions(options.direction);
     const std::size_t njobs = models.size() * dirs.size();
     std::vector<std::vector<Sweep>> out(models.size(), std::vector<Sweep>(dirs.size()));
-    unsigned nt = threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency());
-    nt = static_cast<unsigned>(std::min<std::size_t>(nt, std::max<std::size_t>(njobs, 1)));
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto worker = [&] {
-        for (std::size_t j; (j = next.fetch_add(1)) < njobs;) {
-            const std::size_t m = j / dirs.size(), d = j % dirs.size();
-            try {
-                out[m][d] = sweep_one(models[m], options, dirs[d]);
-            } catch (...) {
-                const std::lock_guard<std::mutex> lock(error_mutex);
-                if (!error) error = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned i = 1; i < nt; ++i) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+    // Each job writes its own slot; every job runs and the lowest index's exception is rethrown after
+    // all joined (common/parallel.hpp): the same sweeps and the same error for any thread count.
+    parallel_for(njobs, static_cast<unsigned>(threads), [&](std::size_t j) {
+        const std::size_t m = j / dirs.size(), d = j % dirs.size();
+        out[m][d] = sweep_one(models[m], options, dirs[d]);
+    });
     return out;
 }
 

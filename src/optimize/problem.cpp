@@ -1,16 +1,15 @@
-// Exact-evaluation recorder and thread-pool batch evaluation (see problem.hpp).
+// Exact-evaluation recorder and parallel batch evaluation (see problem.hpp).
 #include "gearopt/optimize/problem.hpp"
 #include "gearopt/common/units.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
 #include "gearopt/common/error.hpp"
+#include "gearopt/common/parallel.hpp"
 
 namespace gearopt::opt {
 
@@ -51,10 +50,7 @@ bool better(const Evaluation& a, const Evaluation& b) {
     return a.ok && a.value < b.value;
 }
 
-unsigned resolve_threads(unsigned threads) {
-    if (threads > 0) return threads;
-    return std::max(1u, std::thread::hardware_concurrency());
-}
+unsigned resolve_threads(unsigned threads) { return resolve_thread_count(threads); }
 
 std::string to_string(RunStatus status) {
     switch (status) {
@@ -121,28 +117,12 @@ std::vector<Evaluation> EvaluationRecorder::evaluate_batch(const std::vector<std
     const std::size_t n = points.size();
     std::vector<Evaluation> results(n);
     std::vector<double> finished(n, 0.0);
-    std::vector<std::exception_ptr> errors(n);
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (std::size_t i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
-            try {
-                results[i] = evaluate_one(problem_, points[i]);
-            } catch (...) {
-                errors[i] = std::current_exception();
-            }
-            finished[i] = seconds();
-        }
-    };
-    const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(resolve_threads(threads), n));
-    if (workers <= 1) {
-        work();
-    } else {
-        std::vector<std::jthread> pool;
-        pool.reserve(workers);
-        for (unsigned t = 0; t < workers; ++t) pool.emplace_back(work);
-    }  // jthreads join here
-    for (std::size_t i = 0; i < n; ++i)
-        if (errors[i]) std::rethrow_exception(errors[i]);
+    // Every point is evaluated; an exception (not a failed evaluation, which evaluate_one turns into a
+    // failure) is rethrown, the lowest index's, before anything is recorded (common/parallel.hpp).
+    parallel_for(n, threads, [&](std::size_t i) {
+        results[i] = evaluate_one(problem_, points[i]);
+        finished[i] = seconds();
+    });
     for (std::size_t i = 0; i < n; ++i) record(points[i], results[i], finished[i]);
     return results;
 }

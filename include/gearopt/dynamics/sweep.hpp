@@ -54,7 +54,8 @@ struct Sweep {
 [[nodiscard]] std::vector<Sweep> run_sweep(const GearDynamicModel& model, const SweepOptions& options);
 
 /// Sweeps of several models, in parallel on up to `threads` threads (0 = hardware concurrency).
-/// result[m] = run_sweep(models[m], options), bit-identical to the serial call.
+/// result[m] = run_sweep(models[m], options), bit-identical to the serial call. Every sweep runs; if any
+/// throws, the exception of the first (model, direction) job in order is rethrown (common/parallel.hpp).
 [[nodiscard]] std::vector<std::vector<Sweep>> run_sweeps(const std::vector<GearDynamicModel>& models,
                                                          const SweepOptions& options, int threads = 0);
 
