@@ -1,5 +1,5 @@
-// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, the relief and
-// geometry objects of result.json) and the reader of result.json files.
+// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, reliability.json,
+// the relief and geometry objects of result.json) and the reader of result.json files.
 //
 // Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header, so no public header
 // under include/ includes it. src/app/ and tests/ reach this file through their include path
@@ -12,6 +12,7 @@
 #include <gearopt/geometry/relief.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/reliability_report.hpp>
 #include <gearopt/io/report.hpp>
 
 #include <nlohmann/json.hpp>
@@ -45,5 +46,9 @@ nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairG
 /// dynamics.json (contract "dynamics").
 nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
                              const DynamicsSettings& s);
+
+/// reliability.json of `gearopt reliability`: the inputs' paths, every figure of the summary, the nominal
+/// relief (relief_json on the input's pair) and the geometry's warnings.
+nlohmann::json reliability_json(const reliability::ReliabilitySummary& s, const ReliabilityInput& input);
 
 }  // namespace gearopt::io

@@ -14,12 +14,6 @@ namespace gearopt::reliability {
 
 namespace {
 
-std::array<double, 8> to_array(const std::vector<double>& v) {
-    std::array<double, 8> a{};
-    std::copy_n(v.begin(), 8, a.begin());
-    return a;
-}
-
 double pearson(const std::vector<double>& x, const std::vector<double>& y) {
     const double n = static_cast<double>(x.size());
     double mx = 0, my = 0;
@@ -34,7 +28,7 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y) {
 }
 }  // namespace
 
-void ReliabilitySettings::validate(const std::string& where) const {
+void ReliabilityOptions::validate(const std::string& where) const {
     tolerance.validate(where);
     require(samples >= 2 && samples <= 1000000, where, "--samples", samples,
             "the rule: 2 <= samples <= 1000000 (a standard deviation needs two samples)");
@@ -49,61 +43,51 @@ std::vector<Band> table6_bands() {
     return bands;
 }
 
-ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const ReliefDesign& nominal,
-                                 const ReliabilitySettings& settings) {
-    settings.validate("reliability");
-    require(problem.objective() == opt::GearObjective::peak_to_peak, "reliability", "objective",
-            opt::to_string(problem.objective()), "the rule: the study is on the STE peak to peak");
-    const PairGeometry& g = problem.model().geometry();
-    ReliabilityStudy st;
-    st.settings = settings;
-    st.nominal_parameters = to_array(problem.parameters(nominal));
-    const std::array<double, 8> sigma = settings.tolerance.sigmas();
+bool ReliabilitySummary::reproduces(double recorded_peak_to_peak_um) const {
+    return !(std::abs(recorded_peak_to_peak_um - nominal_um) > 1e-6 * std::max(1.0, nominal_um));
+}
 
+namespace {
+
+// The drawn errors (σ-scaled) and the perturbed designs of every sample, with the out-of-range counts.
+void draw_samples(ReliabilitySummary& st, const ReliefParameters& sigma, const PairGeometry& g) {
     // All randomness first, in this thread: the samples do not depend on the thread count.
-    const auto errors = draw_standard_errors(settings.samples, settings.seed);
-    st.samples.resize(settings.samples);
-    for (std::size_t k = 0; k < settings.samples; ++k) {
-        for (std::size_t i = 0; i < 8; ++i) st.samples[k].error[i] = errors[k][i] * sigma[i];
-        st.samples[k].parameters = perturb(st.nominal_parameters, st.samples[k].error, g);
-        st.ends_clamped += st.samples[k].parameters.ends_clamped;
-        st.overlaps_merged += st.samples[k].parameters.overlaps_merged;
-        st.negative_magnitudes += st.samples[k].parameters.negative_magnitudes;
+    const std::vector<ReliefParameters> errors = draw_standard_errors(st.options.samples, st.options.seed);
+    st.samples.resize(st.options.samples);
+    for (std::size_t k = 0; k < st.options.samples; ++k) {
+        Sample& s = st.samples[k];
+        s.error = scaled(errors[k], sigma);
+        s.parameters = perturb(st.nominal_parameters, s.error, g);
+        st.ends_clamped += s.parameters.ends_clamped;
+        st.overlaps_merged += s.parameters.overlaps_merged;
+        st.negative_magnitudes += s.parameters.negative_magnitudes;
     }
+}
 
-    // One batch: nominal, unmodified pair, 16 one-at-a-time perturbations, the samples.
+// The batch of designs evaluated: nominal, unmodified pair, then per quantity (list order) the design
+// at −σ and at +σ of it alone, then the samples. The indices below (kFirstOneAtATime, first_sample) name
+// these blocks.
+constexpr std::size_t kFirstOneAtATime = 2;
+std::size_t first_sample() { return kFirstOneAtATime + 2 * relief_parameter_list().size(); }
+
+std::vector<std::vector<double>> study_points(const ReliabilitySummary& st, const opt::GearReliefProblem& problem,
+                                              const ReliefParameters& sigma) {
+    const PairGeometry& g = problem.model().geometry();
     std::vector<std::vector<double>> points;
-    points.emplace_back(st.nominal_parameters.begin(), st.nominal_parameters.end());
+    points.push_back(to_design_vector(st.nominal_parameters));
     points.push_back(problem.parameters(no_relief(g)));
-    for (std::size_t i = 0; i < 8; ++i)
+    for (const ReliefParameterInfo& q : relief_parameter_list())
         for (double sgn : {-1.0, 1.0}) {
-            std::array<double, 8> e{};
-            e[i] = sgn * sigma[i];
-            const PerturbedParameters p = perturb(st.nominal_parameters, e, g);
-            points.emplace_back(p.x.begin(), p.x.end());
+            ReliefParameters e;
+            q.of(e) = sgn * q.of(sigma);
+            points.push_back(to_design_vector(perturb(st.nominal_parameters, e, g).relief));
         }
-    for (const Sample& s : st.samples) points.emplace_back(s.parameters.x.begin(), s.parameters.x.end());
+    for (const Sample& s : st.samples) points.push_back(to_design_vector(s.parameters.relief));
+    return points;
+}
 
-    const auto t0 = std::chrono::steady_clock::now();
-    opt::EvaluationRecorder recorder(problem);
-    const std::vector<opt::Evaluation> ev = recorder.evaluate_batch(points, settings.threads);
-    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!ev[0].ok) throw NumericalError("reliability: the nominal design's load sharing did not converge");
-    if (!ev[1].ok) throw NumericalError("reliability: the unmodified pair's load sharing did not converge");
-    st.nominal_um = ev[0].value;
-    st.baseline_um = ev[1].value;
-
-    // Sample statistics over the successful evaluations.
-    std::vector<double> pp;
-    for (std::size_t k = 0; k < settings.samples; ++k) {
-        const opt::Evaluation& e = ev[18 + k];
-        if (e.ok) st.samples[k].peak_to_peak_um = e.value, pp.push_back(e.value);
-    }
-    st.evaluated = pp.size();
-    st.failed = settings.samples - pp.size();
-    if (pp.size() < 2)
-        throw NumericalError("reliability: only " + std::to_string(pp.size()) + " of " +
-                             std::to_string(settings.samples) + " samples converged in the load sharing");
+// Mean, std (n − 1), extremes, fractions at and below nominal of the successful samples `pp`.
+void sample_statistics(ReliabilitySummary& st, const std::vector<double>& pp) {
     const double n = static_cast<double>(pp.size());
     for (double v : pp) st.mean_um += v / n;
     double ss = 0;
@@ -114,12 +98,14 @@ ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const Re
     st.max_um = *std::max_element(pp.begin(), pp.end());
     st.fraction_below_nominal =
         static_cast<double>(std::count_if(pp.begin(), pp.end(), [&](double v) { return v < st.nominal_um; })) / n;
-
     st.fraction_at_nominal = static_cast<double>(std::count_if(pp.begin(), pp.end(), [&](double v) {
                                  return std::abs(v - st.nominal_um) <= 1e-9 * st.nominal_um;
                              })) / n;
+}
 
-    // Bands of the increase over the nominal [%]; the Gaussian fit is that of the increase itself.
+// Bands of the increase over the nominal [%]; the Gaussian fit is that of the increase itself.
+void increase_bands(ReliabilitySummary& st, const std::vector<double>& pp) {
+    const double n = static_cast<double>(pp.size());
     st.mean_increase_percent = 100.0 * (st.mean_um / st.nominal_um - 1.0);
     st.std_increase_percent = 100.0 * st.std_um / st.nominal_um;
     st.bands = table6_bands();
@@ -140,22 +126,25 @@ ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const Re
             b.reduction_percent = 100.0 * (1.0 - *b.max_peak_to_peak_um / st.baseline_um);
         }
     }
+}
 
-    // Sensitivity.
-    const auto& names = opt::GearReliefProblem::parameter_names();
-    for (std::size_t i = 0; i < 8; ++i) {
+// One-at-a-time indices and correlations per quantity, and the most sensitive one.
+void sensitivities(ReliabilitySummary& st, const std::vector<opt::Evaluation>& ev, const ReliefParameters& sigma) {
+    const auto& list = relief_parameter_list();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const ReliefParameterInfo& q = list[i];
         Sensitivity s;
-        s.parameter = names[i];
-        s.sigma = sigma[i];
-        const opt::Evaluation& em = ev[2 + 2 * i];
-        const opt::Evaluation& ep = ev[3 + 2 * i];
+        s.parameter = q.name;
+        s.sigma = q.of(sigma);
+        const opt::Evaluation& em = ev[kFirstOneAtATime + 2 * i];
+        const opt::Evaluation& ep = ev[kFirstOneAtATime + 2 * i + 1];
         s.minus_um = em.ok ? em.value - st.nominal_um : std::numeric_limits<double>::quiet_NaN();
         s.plus_um = ep.ok ? ep.value - st.nominal_um : std::numeric_limits<double>::quiet_NaN();
         const double dm = em.ok ? s.minus_um : 0.0, dp = ep.ok ? s.plus_um : 0.0;
         s.index_um = std::sqrt(0.5 * (dm * dm + dp * dp));
         std::vector<double> x, y;
         for (const Sample& smp : st.samples)
-            if (smp.peak_to_peak_um) x.push_back(smp.error[i]), y.push_back(*smp.peak_to_peak_um);
+            if (smp.peak_to_peak_um) x.push_back(q.of(smp.error)), y.push_back(*smp.peak_to_peak_um);
         s.correlation = pearson(x, y);
         st.sensitivity.push_back(s);
     }
@@ -168,6 +157,48 @@ ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const Re
                              return a.index_um < b.index_um || (a.index_um == b.index_um && corr(a) < corr(b));
                          }) -
         st.sensitivity.begin());
+}
+}  // namespace
+
+ReliabilitySummary run_reliability(const opt::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                   const ReliabilityOptions& options) {
+    options.validate("reliability");
+    require(problem.objective() == opt::GearObjective::peak_to_peak, "reliability", "objective",
+            opt::to_string(problem.objective()), "the rule: the study is on the STE peak to peak");
+    const PairGeometry& g = problem.model().geometry();
+    ReliabilitySummary st;
+    st.options = options;
+    st.nominal = nominal;
+    st.nominal_parameters = from_design_vector(problem.parameters(nominal));
+    st.torque_Nmm = problem.torque();
+    st.warnings = g.warnings;
+    const ReliefParameters sigma = options.tolerance.sigmas();
+    draw_samples(st, sigma, g);
+    const std::vector<std::vector<double>> points = study_points(st, problem, sigma);
+    st.exact_evaluations = points.size();
+
+    const auto t0 = std::chrono::steady_clock::now();
+    opt::EvaluationRecorder recorder(problem);
+    const std::vector<opt::Evaluation> ev = recorder.evaluate_batch(points, options.threads);
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ev[0].ok) throw NumericalError("reliability: the nominal design's load sharing did not converge");
+    if (!ev[1].ok) throw NumericalError("reliability: the unmodified pair's load sharing did not converge");
+    st.nominal_um = ev[0].value;
+    st.baseline_um = ev[1].value;
+
+    std::vector<double> pp;  // the successful samples' p-p
+    for (std::size_t k = 0; k < options.samples; ++k) {
+        const opt::Evaluation& e = ev[first_sample() + k];
+        if (e.ok) st.samples[k].peak_to_peak_um = e.value, pp.push_back(e.value);
+    }
+    st.evaluated = pp.size();
+    st.failed = options.samples - pp.size();
+    if (pp.size() < 2)
+        throw NumericalError("reliability: only " + std::to_string(pp.size()) + " of " +
+                             std::to_string(options.samples) + " samples converged in the load sharing");
+    sample_statistics(st, pp);
+    increase_bands(st, pp);
+    sensitivities(st, ev, sigma);
     return st;
 }
 

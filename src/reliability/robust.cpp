@@ -19,22 +19,20 @@ RobustReliefProblem::RobustReliefProblem(std::shared_ptr<const opt::GearReliefPr
     settings_.validate("RobustReliefProblem");
     require(nominal_->objective() == opt::GearObjective::peak_to_peak, "RobustReliefProblem", "objective",
             opt::to_string(nominal_->objective()), "the rule: the robust objective is on the STE peak to peak");
-    const std::array<double, 8> sigma = settings_.tolerance.sigmas();
+    const ReliefParameters sigma = settings_.tolerance.sigmas();
     errors_ = draw_standard_errors(settings_.samples, settings_.seed);
-    for (auto& row : errors_)
-        for (std::size_t i = 0; i < 8; ++i) row[i] *= sigma[i];
+    for (ReliefParameters& e : errors_) e = scaled(e, sigma);
 }
 
 std::optional<RobustValue> RobustReliefProblem::statistics(std::span<const double> x) const {
     if (x.size() != 8) throw InputError("RobustReliefProblem: a design has 8 parameters, got " + std::to_string(x.size()));
-    std::array<double, 8> nominal{};
-    std::copy_n(x.begin(), 8, nominal.begin());
+    const ReliefParameters nominal = from_design_vector(x);
     const PairGeometry& g = nominal_->model().geometry();
     std::vector<double> pp;
     pp.reserve(errors_.size());
     for (const auto& e : errors_) {
         const PerturbedParameters p = perturb(nominal, e, g);
-        const std::optional<double> v = nominal_->evaluate(p.x);
+        const std::optional<double> v = nominal_->evaluate(to_design_vector(p.relief));
         if (!v) return std::nullopt;
         pp.push_back(*v);
     }

@@ -65,40 +65,51 @@ void ToleranceModel::validate(const std::string& where) const {
             "the rule: 0 < within < 1 (fraction of gears within the tolerance)");
 }
 
-std::array<double, 8> ToleranceModel::sigmas() const {
-    std::array<double, 8> s{};
-    for (std::size_t i = 0; i < 8; ++i) s[i] = is_roll_parameter(i) ? sigma_roll_deg() : sigma_mag_um();
-    return s;
+ReliefParameters ToleranceModel::sigmas() const {
+    const FlankReliefParameters f{sigma_roll_deg(), sigma_mag_um(), sigma_roll_deg(), sigma_mag_um()};
+    return {f, f};
 }
 
-std::vector<std::array<double, 8>> draw_standard_errors(std::size_t count, std::uint64_t seed) {
+std::vector<ReliefParameters> draw_standard_errors(std::size_t count, std::uint64_t seed) {
     NormalSource source(seed);
-    std::vector<std::array<double, 8>> out(count);
-    for (auto& row : out)
-        for (double& v : row) v = source.next();
+    std::vector<ReliefParameters> out(count);
+    for (ReliefParameters& e : out)
+        for (const ReliefParameterInfo& q : relief_parameter_list()) q.of(e) = source.next();
     return out;
 }
 
-PerturbedParameters perturb(const std::array<double, 8>& nominal, const std::array<double, 8>& error,
-                            const PairGeometry& g) {
+ReliefParameters scaled(const ReliefParameters& e, const ReliefParameters& sigma) {
+    ReliefParameters out;
+    for (const ReliefParameterInfo& q : relief_parameter_list()) q.of(out) = q.of(e) * q.of(sigma);
+    return out;
+}
+
+namespace {
+// One flank: nominal + error, then the flank ends and the overlap rule of the header.
+void perturb_flank(const FlankReliefParameters& nominal, const FlankReliefParameters& error, const RollAngles& ra,
+                   FlankReliefParameters& x, PerturbedParameters& p) {
     constexpr double deg = 180.0 / std::numbers::pi;
+    x.tip_start_roll_deg = nominal.tip_start_roll_deg + error.tip_start_roll_deg;
+    x.tip_mag_um = nominal.tip_mag_um + error.tip_mag_um;
+    x.root_start_roll_deg = nominal.root_start_roll_deg + error.root_start_roll_deg;
+    x.root_mag_um = nominal.root_mag_um + error.root_mag_um;
+    p.negative_magnitudes += (x.tip_mag_um < 0) + (x.root_mag_um < 0);
+    double& tip_start = x.tip_start_roll_deg;
+    double& root_start = x.root_start_roll_deg;
+    if (tip_start > ra.tip * deg) tip_start = ra.tip * deg, ++p.ends_clamped;
+    if (root_start < ra.sap * deg) root_start = ra.sap * deg, ++p.ends_clamped;
+    if (tip_start < root_start) {
+        const double mid = 0.5 * (tip_start + root_start);
+        tip_start = root_start = mid;
+        ++p.overlaps_merged;
+    }
+}
+}  // namespace
+
+PerturbedParameters perturb(const ReliefParameters& nominal, const ReliefParameters& error, const PairGeometry& g) {
     PerturbedParameters p;
-    for (std::size_t i = 0; i < 8; ++i) {
-        p.x[i] = nominal[i] + error[i];
-        if (!is_roll_parameter(i) && p.x[i] < 0) ++p.negative_magnitudes;
-    }
-    for (int k = 0; k < 2; ++k) {
-        const RollAngles& ra = k == 0 ? g.roll1 : g.roll2;
-        double& tip_start = p.x[4 * k];
-        double& root_start = p.x[4 * k + 2];
-        if (tip_start > ra.tip * deg) tip_start = ra.tip * deg, ++p.ends_clamped;
-        if (root_start < ra.sap * deg) root_start = ra.sap * deg, ++p.ends_clamped;
-        if (tip_start < root_start) {
-            const double mid = 0.5 * (tip_start + root_start);
-            tip_start = root_start = mid;
-            ++p.overlaps_merged;
-        }
-    }
+    perturb_flank(nominal.pinion, error.pinion, g.roll1, p.relief.pinion, p);
+    perturb_flank(nominal.gear, error.gear, g.roll2, p.relief.gear, p);
     return p;
 }
 

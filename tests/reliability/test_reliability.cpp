@@ -6,14 +6,20 @@
 #include "support/test_support.hpp"
 
 #include <gearopt/io/report.hpp>
+#include <gearopt/io/reliability_report.hpp>
 #include <gearopt/reliability/monte_carlo.hpp>
+#include <gearopt/common/units.hpp>
+#include <gearopt/geometry/relief_parameters.hpp>
 #include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <stdexcept>
+#include <utility>
 
 using namespace gearopt;
 using Catch::Matchers::Contains;
@@ -28,11 +34,6 @@ struct CheapCase {
     opt::GearReliefProblem problem{model, ReliefShape::linear, opt::GearObjective::peak_to_peak, c.config.pair.torque_Nmm};
 };
 
-std::array<double, 8> arr(const std::vector<double>& v) {
-    std::array<double, 8> a{};
-    std::copy_n(v.begin(), 8, a.begin());
-    return a;
-}
 }  // namespace
 
 TEST_CASE("sigma of the tolerance model: 1 um and 0.2 deg at 90 percent", "[reliability][tolerance]") {
@@ -41,9 +42,13 @@ TEST_CASE("sigma of the tolerance model: 1 um and 0.2 deg at 90 percent", "[reli
     CHECK(t.sigma_mag_um() == Approx(0.6080).margin(5e-5));
     CHECK(t.sigma_roll_deg() == Approx(0.1216).margin(5e-5));
     CHECK(t.sigma_mag_um() == Approx(1.0 / 1.6448536269514722).epsilon(1e-13));
-    const auto s = t.sigmas();
-    CHECK(s[0] == t.sigma_roll_deg());
-    CHECK(s[7] == t.sigma_mag_um());
+    const ReliefParameters s = t.sigmas();
+    for (const FlankReliefParameters& f : {s.pinion, s.gear}) {
+        CHECK(f.tip_start_roll_deg == t.sigma_roll_deg());
+        CHECK(f.root_start_roll_deg == t.sigma_roll_deg());
+        CHECK(f.tip_mag_um == t.sigma_mag_um());
+        CHECK(f.root_mag_um == t.sigma_mag_um());
+    }
 }
 
 TEST_CASE("normal quantile is accurate to 1e-13 relative from 1e-300 to the upper tail", "[reliability][tolerance]") {
@@ -73,8 +78,8 @@ TEST_CASE("seeded normal draws are reproducible, prefix-stable and standard norm
     CHECK(std::equal(small.begin(), small.end(), a.begin()));
     CHECK(small != other);
     double m = 0, v = 0, n = 0;
-    for (const auto& row : a)
-        for (double x : row) m += x, v += x * x, n += 1;
+    for (const ReliefParameters& row : a)
+        for (double x : to_design_vector(row)) m += x, v += x * x, n += 1;
     m /= n;
     v = v / n - m * m;
     CHECK(std::abs(m) < 4.0 / std::sqrt(n));             // 4 standard errors
@@ -85,15 +90,17 @@ TEST_CASE("out-of-range perturbations: negative magnitude kept, starts at the fl
     const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
     const PairGeometry& g = c.geometry;
     constexpr double deg = 180.0 / 3.14159265358979323846;
-    std::array<double, 8> nominal = arr(kNominal), e{};
-    e[7] = -4.0;                                   // gear root magnitude 2.5 → −1.5 µm: excess material
-    e[0] = 10.0;                                   // pinion tip start beyond the tip
-    e[6] = -5.0;                                   // gear root start below the SAP
+    const ReliefParameters nominal = from_design_vector(kNominal);
+    ReliefParameters e;
+    e.gear.root_mag_um = -4.0;                     // gear root magnitude 2.5 → −1.5 µm: excess material
+    e.pinion.tip_start_roll_deg = 10.0;            // pinion tip start beyond the tip
+    e.gear.root_start_roll_deg = -5.0;             // gear root start below the SAP
     auto p = reliability::perturb(nominal, e, g);
-    CHECK(p.x[7] == Approx(-1.5));
+    CHECK(p.relief.gear.root_mag_um == Approx(-1.5));
     CHECK(p.negative_magnitudes == 1);
-    CHECK(p.x[0] == Approx(g.roll1.tip * deg));
-    CHECK(p.x[6] == Approx(g.roll2.sap * deg));
+    CHECK(p.relief.pinion.tip_start_roll_deg == Approx(g.roll1.tip * deg));
+    CHECK(p.relief.gear.root_start_roll_deg == Approx(g.roll2.sap * deg));
+    CHECK(p.relief.pinion.tip_mag_um == nominal.pinion.tip_mag_um);  // an unperturbed quantity stays
     CHECK(p.ends_clamped == 2);
     CHECK(p.overlaps_merged == 0);
     // Clamping to the flank end is what relief_um already does beyond it: no relief on the flank.
@@ -107,12 +114,12 @@ TEST_CASE("out-of-range perturbations: negative magnitude kept, starts at the fl
         CHECK(relief_um(neg, ReliefShape::linear, xi, g.roll1.sap, g.roll1.tip) ==
               Approx(-relief_um(pos, ReliefShape::linear, xi, g.roll1.sap, g.roll1.tip)));
     // Tip start below root start: both move to the midpoint.
-    std::array<double, 8> close = nominal, e2{};
-    close[0] = 27.6, close[2] = 27.4;
-    e2[0] = -0.3, e2[2] = 0.1;                     // 27.3 < 27.5
+    ReliefParameters close = nominal, e2;
+    close.pinion.tip_start_roll_deg = 27.6, close.pinion.root_start_roll_deg = 27.4;
+    e2.pinion.tip_start_roll_deg = -0.3, e2.pinion.root_start_roll_deg = 0.1;  // 27.3 < 27.5
     p = reliability::perturb(close, e2, g);
-    CHECK(p.x[0] == Approx(27.4));
-    CHECK(p.x[2] == Approx(27.4));
+    CHECK(p.relief.pinion.tip_start_roll_deg == Approx(27.4));
+    CHECK(p.relief.pinion.root_start_roll_deg == Approx(27.4));
     CHECK(p.overlaps_merged == 1);
 }
 
@@ -130,7 +137,7 @@ TEST_CASE("a negative relief magnitude is evaluated by the LTCA", "[reliability]
 
 TEST_CASE("reliability: the same seed gives the same study with 1 and 2 threads", "[reliability][montecarlo][determinism]") {
     CheapCase cc;
-    reliability::ReliabilitySettings s;
+    reliability::ReliabilityOptions s;
     s.samples = 40;
     s.seed = 7;
     s.threads = 1;
@@ -161,12 +168,92 @@ TEST_CASE("reliability: the same seed gives the same study with 1 and 2 threads"
     CHECK(c.samples[0].error != a.samples[0].error);
 }
 
+TEST_CASE("relief parameters: the eight named quantities are the design vector and the relief, by name", "[reliability][tolerance][exact]") {
+    CheapCase cc;
+    const ReliefDesign d = cc.problem.design(kNominal);
+    const ReliefParameters p = relief_parameters(d);
+    CHECK(to_design_vector(p) == cc.problem.parameters(d));  // the same products as the problem's
+    CHECK(p.pinion.tip_mag_um == d.pinion.tip_mag_um);
+    CHECK(p.gear.root_start_roll_deg == d.gear.root_start_roll * kDegPerRad);
+    const ReliefDesign back = relief_design(from_design_vector(kNominal), ReliefShape::linear);
+    for (const auto& [a, b] : {std::pair{back.pinion, d.pinion}, std::pair{back.gear, d.gear}}) {
+        CHECK(a.tip_start_roll == b.tip_start_roll);
+        CHECK(a.tip_mag_um == b.tip_mag_um);
+        CHECK(a.root_start_roll == b.root_start_roll);
+        CHECK(a.root_mag_um == b.root_mag_um);
+    }
+    const auto& list = relief_parameter_list();
+    const auto& names = opt::GearReliefProblem::parameter_names();
+    REQUIRE(list.size() == names.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        CHECK(names[i] == list[i].name);
+        CHECK(list[i].of(p) == kNominal[i]);
+        CHECK(list[i].is_roll == (std::string(list[i].name).find("roll") != std::string::npos));
+    }
+    CHECK_THROWS_AS(from_design_vector(std::vector<double>(7, 0.0)), std::invalid_argument);
+}
+
+TEST_CASE("reliability API: options validated, the summary holds what the command prints and writes", "[reliability][montecarlo]") {
+    CheapCase cc;
+    const ReliefDesign d = cc.problem.design(kNominal);
+    reliability::ReliabilityOptions o;
+    o.samples = 24;
+    o.seed = 5;
+    o.threads = 2;
+    const reliability::ReliabilitySummary s = reliability::run_reliability(cc.problem, d, o);
+    CHECK(s.options.samples == 24);
+    CHECK(s.exact_evaluations == 24 + 18);  // nominal, unmodified, 2 x 8 one-at-a-time, the samples
+    CHECK(s.nominal_parameters == relief_parameters(d));
+    CHECK(s.torque_Nmm == cc.c.config.pair.torque_Nmm);
+    CHECK(s.warnings == cc.c.geometry.warnings);
+    REQUIRE(s.samples.size() == 24);
+    CHECK(s.evaluated + s.failed == 24);
+    // The statistics are those of the samples' own values, and each sample is its error applied by name.
+    double mean = 0;
+    for (const auto& smp : s.samples) {
+        REQUIRE(smp.peak_to_peak_um);
+        mean += *smp.peak_to_peak_um / 24.0;
+        CHECK(smp.parameters.relief == reliability::perturb(s.nominal_parameters, smp.error, cc.c.geometry).relief);
+    }
+    CHECK(s.mean_um == Approx(mean).epsilon(1e-14));
+    CHECK(s.nominal_um == *cc.problem.evaluate(kNominal));
+    CHECK(s.reproduces(s.nominal_um));
+    CHECK_FALSE(s.reproduces(s.nominal_um + 1e-3));
+    REQUIRE(s.sensitivity.size() == 8);
+    for (std::size_t i = 0; i < 8; ++i) CHECK(s.sensitivity[i].parameter == relief_parameter_list()[i].name);
+    CHECK(s.sensitivity[0].sigma == o.tolerance.sigma_roll_deg());
+    CHECK(s.sensitivity[1].sigma == o.tolerance.sigma_mag_um());
+    for (const auto& q : s.sensitivity) CHECK(s.most_sensitive_parameter().index_um >= q.index_um);
+    // The text, CSV and JSON are built from the summary alone.
+    const std::string text = io::reliability_statistics_text(s) + io::reliability_tables_text(s);
+    CHECK_THAT(text, Contains("24 samples, seed 5") && Contains("42 exact evaluations") &&
+                         Contains("most sensitive parameter: " + s.most_sensitive_parameter().parameter));
+    const std::string csv = io::reliability_samples_csv(s);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 25);  // header + 24 rows
+    CHECK_THAT(csv, Contains("error.pinion.tip_start_roll_deg") && Contains("gear.root_mag_um"));
+    io::ReliabilityInput in{"r.json", "c.toml", cc.c, d, s.torque_Nmm, std::nullopt};
+    const auto j = nlohmann::json::parse(io::reliability_json_text(s, in));
+    CHECK(j["mean_um"].get<double>() == s.mean_um);
+    CHECK(j["samples"].get<long long>() == 24);
+    CHECK(j["most_sensitive_parameter"].get<std::string>() == s.most_sensitive_parameter().parameter);
+    CHECK(j["config"].get<std::string>() == "c.toml");
+    // Invalid options are refused before any evaluation.
+    o.samples = 1;
+    CHECK_THROWS_AS(reliability::run_reliability(cc.problem, d, o), InputError);
+    o.samples = 10;
+    o.threads = 300;
+    CHECK_THROWS_AS(reliability::run_reliability(cc.problem, d, o), InputError);
+    o.threads = 0;
+    o.tolerance.within = 1.0;
+    CHECK_THROWS_AS(reliability::run_reliability(cc.problem, d, o), InputError);
+}
+
 TEST_CASE("the standard error of the mean falls like 1 over sqrt(N): 100 against 400 samples", "[reliability][montecarlo][convergence]") {
     // SEM = s/sqrt(N): the ratio SEM(100)/SEM(400) = 2 s(100)/s(400). The sample std of a skewed p-p
     // distribution fluctuates by ~10 % at N = 100, so the stated tolerance is 2 within [1.6, 2.5];
     // with the seed fixed the first 100 samples of the 400-sample run are those of the 100-sample run.
     CheapCase cc;
-    reliability::ReliabilitySettings s;
+    reliability::ReliabilityOptions s;
     s.seed = 11;
     s.samples = 100;
     const auto a = reliability::run_reliability(cc.problem, cc.problem.design(kNominal), s);
@@ -219,6 +306,19 @@ TEST_CASE("gearopt reliability writes its report, CSV and plots", "[reliability]
     CHECK(j["bands"][0]["increase_percent"].get<std::string>() == "<0");
     CHECK(j["bands"][6]["reduction_percent"].is_null());
     CHECK(j["std_um"].get<double>() > 0);
+    // The command is the library call: the same inputs through the API give the same reliability.json,
+    // its wall time aside.
+    const io::ReliabilityInput in = io::read_reliability_input(result, std::nullopt);
+    const auto model = contact::build_mesh_model(in.config.geometry, io::read_evaluator_settings(in.config.config)).model;
+    const opt::GearReliefProblem problem(model, in.nominal.shape, opt::GearObjective::peak_to_peak, in.torque_Nmm);
+    reliability::ReliabilityOptions o;
+    o.samples = 20;
+    o.seed = 3;
+    auto api = nlohmann::json::parse(io::reliability_json_text(reliability::run_reliability(problem, in.nominal, o), in));
+    auto cli = j;
+    api.erase("wall_time_s");
+    cli.erase("wall_time_s");
+    CHECK(api == cli);
 }
 
 TEST_CASE("gearopt reliability refuses bad input with exit 2 and writes nothing", "[reliability][cli][input]") {

@@ -32,7 +32,7 @@ TEST_CASE("robust objective = mean + k std of the Monte Carlo study on the same 
     rs.k = 2.0;
     rs.seed = 9;
     const reliability::RobustReliefProblem robust(p, rs);
-    reliability::ReliabilitySettings ms;
+    reliability::ReliabilityOptions ms;
     ms.samples = 12;
     ms.seed = 9;
     const auto study = reliability::run_reliability(*p, p->design(kDesign), ms);
@@ -70,7 +70,7 @@ TEST_CASE("case D: the robust optimum has a lower Monte Carlo mean p-p than the 
     const std::vector<double> x_robust = optimise(robust);
 
     // Independent errors for the check: another seed, 400 samples.
-    reliability::ReliabilitySettings ms;
+    reliability::ReliabilityOptions ms;
     ms.samples = 400;
     ms.seed = 2000;
     const auto a = reliability::run_reliability(*p, p->design(x_nominal), ms);

@@ -1,4 +1,7 @@
-// Monte Carlo reliability of a relief design under manufacturing errors (paper §6, Table 6).
+// Monte Carlo reliability of a relief design under manufacturing errors (paper §6, Table 6), as one
+// library call in the Ceres style: ReliabilityOptions (validated) -> run_reliability(problem, design,
+// options) -> ReliabilitySummary, which holds every figure `gearopt reliability` prints and writes
+// (reliability.json, samples.csv and the plots: io/reliability_report.hpp).
 //
 // Every sample is the nominal design plus independent normal errors (tolerance.hpp), evaluated exactly
 // (LTCA) on a pool of threads, results by index, so a seed gives the same study for any thread count.
@@ -10,13 +13,13 @@
 // Sensitivity, two measures: one-at-a-time ±σ_i perturbations of each parameter alone (d± = p-p(x ± σ_i e_i)
 // − nominal; index = sqrt((d+² + d−²)/2), which near a non-smooth minimum catches the kink a central
 // difference would average away), and the correlation of each parameter's error with the sampled p-p.
-// Parameters in the order of opt::GearReliefProblem (deg, µm).
+// Designs, errors and σ are ReliefParameters (deg, µm, by name); tables list the quantities in the order
+// of relief_parameter_list() (that of opt::GearReliefProblem).
 #pragma once
 
 #include <gearopt/optimize/gear_problem.hpp>
 #include <gearopt/reliability/tolerance.hpp>
 
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -24,17 +27,17 @@
 
 namespace gearopt::reliability {
 
-struct ReliabilitySettings {
+struct ReliabilityOptions {
     ToleranceModel tolerance;
     std::size_t samples = 100;
     std::uint64_t seed = 1;
     unsigned threads = 0;  ///< 0 = all cores; results do not depend on it
-    /// Throws InputError naming `where` (tolerances, within, samples >= 2).
+    /// Throws InputError naming `where` (tolerances, within, 2 <= samples <= 1e6, threads <= 256).
     void validate(const std::string& where) const;
 };
 
 struct Sample {
-    std::array<double, 8> error{};      ///< drawn error, problem units
+    ReliefParameters error;             ///< drawn error (deg, µm)
     PerturbedParameters parameters;     ///< the evaluated design
     std::optional<double> peak_to_peak_um;  ///< empty: the load sharing failed
 };
@@ -56,12 +59,16 @@ struct Sensitivity {
     double correlation = 0;             ///< Pearson correlation of the sampled error with the p-p
 };
 
-struct ReliabilityStudy {
-    ReliabilitySettings settings;
-    std::array<double, 8> nominal_parameters{};
-    double nominal_um = 0, baseline_um = 0;
+struct ReliabilitySummary {
+    ReliabilityOptions options;
+    ReliefDesign nominal;                    ///< the design studied
+    ReliefParameters nominal_parameters;     ///< the same (deg, µm)
+    double torque_Nmm = 0;                   ///< pinion torque of the evaluations
+    std::vector<std::string> warnings;       ///< validity warnings of the pair's geometry
+    double nominal_um = 0, baseline_um = 0;  ///< p-p of the design and of the unmodified pair
     std::vector<Sample> samples;
     std::size_t evaluated = 0, failed = 0;   ///< successful / failed sample evaluations
+    std::size_t exact_evaluations = 0;       ///< nominal, unmodified pair, 16 one-at-a-time, the samples
     double mean_um = 0, std_um = 0, min_um = 0, max_um = 0, sem_um = 0;
     double fraction_below_nominal = 0;       ///< p-p < nominal
     double fraction_at_nominal = 0;          ///< |p-p − nominal| <= 1e-9 nominal (extremes the errors do not reach)
@@ -71,14 +78,21 @@ struct ReliabilityStudy {
     std::vector<Sensitivity> sensitivity;
     std::size_t most_sensitive = 0;          ///< index into sensitivity
     double seconds = 0;                      ///< wall time of all evaluations
+
+    /// The most sensitive quantity's entry of `sensitivity`.
+    const Sensitivity& most_sensitive_parameter() const { return sensitivity.at(most_sensitive); }
+    /// False if a p-p recorded elsewhere for the nominal design (a result file's) differs from nominal_um
+    /// by more than 1e-6 max(1, nominal_um) µm: other evaluator settings than the run that recorded it.
+    bool reproduces(double recorded_peak_to_peak_um) const;
 };
 
 /// The Table-6 increase bands [%]: <0, 0-20, 20-40, 40-60, 60-80, 80-100, >100.
 std::vector<Band> table6_bands();
 
-/// Runs the study around `nominal` (a design of `problem`, whose objective must be the peak to peak).
-/// Throws NumericalError if the nominal or the unmodified pair fails, or fewer than 2 samples succeed.
-ReliabilityStudy run_reliability(const opt::GearReliefProblem& problem, const ReliefDesign& nominal,
-                                 const ReliabilitySettings& settings);
+/// Runs the study around `nominal` (a design of `problem`, whose objective must be the peak to peak) at
+/// the problem's torque. Throws InputError if the options are invalid, NumericalError if the nominal or
+/// the unmodified pair fails or fewer than 2 samples succeed.
+ReliabilitySummary run_reliability(const opt::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                   const ReliabilityOptions& options);
 
 }  // namespace gearopt::reliability

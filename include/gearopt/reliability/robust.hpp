@@ -12,7 +12,6 @@
 #include <gearopt/optimize/gear_problem.hpp>
 #include <gearopt/reliability/tolerance.hpp>
 
-#include <array>
 #include <memory>
 #include <vector>
 
@@ -51,7 +50,7 @@ public:
 private:
     std::shared_ptr<const opt::GearReliefProblem> nominal_;
     RobustSettings settings_;
-    std::vector<std::array<double, 8>> errors_;  ///< M × 8, problem units
+    std::vector<ReliefParameters> errors_;  ///< the M common errors (deg, µm)
 };
 
 }  // namespace gearopt::reliability

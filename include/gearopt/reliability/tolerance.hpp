@@ -7,7 +7,8 @@
 // here (std::normal_distribution is implementation-defined), so a seed gives the same samples on every
 // platform and for every thread count.
 //
-// Out-of-range perturbations (parameter order and units of opt::GearReliefProblem: deg, µm):
+// Designs, σ and errors are ReliefParameters (geometry/relief_parameters.hpp: deg, µm, by name).
+// Out-of-range perturbations:
 //  - A negative magnitude is excess material: kept as a negative relief, i.e. the same relief law with a
 //    negative C (relief_um and the LTCA separations are linear in C and accept it).
 //  - A tip relief starting beyond the tip (ξ_ts > ξ_tip) or a root relief starting below the start of
@@ -19,9 +20,9 @@
 #pragma once
 
 #include <gearopt/geometry/gear.hpp>
+#include <gearopt/geometry/relief_parameters.hpp>
 #include <gearopt/optimize/random.hpp>
 
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -58,27 +59,27 @@ struct ToleranceModel {
     double z() const { return normal_quantile(0.5 * (1.0 + within)); }
     double sigma_mag_um() const { return mag_tol_um / z(); }
     double sigma_roll_deg() const { return roll_tol_deg / z(); }
-    /// σ of each parameter in problem order (roll, mag, roll, mag, ...) [deg or µm].
-    std::array<double, 8> sigmas() const;
+    /// σ of each quantity: sigma_roll_deg() for the start roll angles, sigma_mag_um() for the magnitudes.
+    ReliefParameters sigmas() const;
 };
 
-/// True for the roll-angle entries of the 8-parameter vector (0, 2, 4, 6).
-inline bool is_roll_parameter(std::size_t i) { return i % 2 == 0; }
+/// `count` standard normal error sets, sample-major: sample k takes draws 8k..8k+7 in design-vector
+/// order (relief_parameter_list()), so the first samples of a larger run equal a smaller run with the
+/// same seed.
+std::vector<ReliefParameters> draw_standard_errors(std::size_t count, std::uint64_t seed);
 
-/// `count` × 8 standard normal errors, sample-major (sample k uses draws 8k..8k+7, so the first samples of
-/// a larger run equal a smaller run with the same seed).
-std::vector<std::array<double, 8>> draw_standard_errors(std::size_t count, std::uint64_t seed);
+/// Each quantity of `e` times the σ of the same quantity.
+ReliefParameters scaled(const ReliefParameters& e, const ReliefParameters& sigma);
 
 /// A perturbed parameter vector and what the out-of-range model changed.
 struct PerturbedParameters {
-    std::array<double, 8> x{};   ///< problem units (deg, µm)
+    ReliefParameters relief;     ///< the perturbed design (deg, µm)
     int ends_clamped = 0;        ///< starts moved to the flank end (no relief left on the flank)
     int overlaps_merged = 0;     ///< flanks whose tip and root ramps would have overlapped
     int negative_magnitudes = 0; ///< magnitudes below zero (excess material)
 };
 
-/// nominal + error (both problem units), then the out-of-range model above with the pair's roll angles.
-PerturbedParameters perturb(const std::array<double, 8>& nominal, const std::array<double, 8>& error,
-                            const PairGeometry& g);
+/// nominal + error, quantity by quantity, then the out-of-range model above with the pair's roll angles.
+PerturbedParameters perturb(const ReliefParameters& nominal, const ReliefParameters& error, const PairGeometry& g);
 
 }  // namespace gearopt::reliability
