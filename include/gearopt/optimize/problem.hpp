@@ -8,8 +8,8 @@
 // - EvaluationRecorder: wraps a Problem for one run; after every exact evaluation it appends the
 //   best-so-far exact value and the wall time since the run started (all optimizer and surrogate
 //   overhead included), for error-vs-evaluations and error-vs-time plots.
-// - Batch evaluation on a pool of std::threads: workers pull indices from an atomic counter and write
-//   results by index, so results (and the trace order) do not depend on the thread count.
+// - Batch evaluation through the library's parallel loop (common/parallel.hpp): results by index, so
+//   results (and the trace order) do not depend on the thread count.
 #pragma once
 
 #include <limits>
@@ -84,7 +84,7 @@ struct TraceEntry {
     double seconds = 0.0;        ///< wall time since the recorder was created [s]
 };
 
-/// 0 -> std::thread::hardware_concurrency() (at least 1).
+/// 0 -> std::thread::hardware_concurrency() (at least 1); the same as resolve_thread_count (common/parallel.hpp).
 [[nodiscard]] unsigned resolve_threads(unsigned threads);
 
 class EvaluationRecorder {
