@@ -1,5 +1,5 @@
-// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, the relief and
-// geometry objects of result.json) and the reader of result.json files.
+// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, reliability.json,
+// the relief and geometry objects of result.json) and the reader of result.json files.
 //
 // Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header, so no public header
 // under include/ includes it. src/app/ and tests/ reach this file through their include path
@@ -14,6 +14,7 @@
 #include <gearopt/geometry/run.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/reliability_report.hpp>
 #include <gearopt/io/report.hpp>
 
 #include <nlohmann/json.hpp>
@@ -47,5 +48,9 @@ nlohmann::json to_json(const contact::HarrisSummary& s, const std::string& confi
 
 /// dynamics.json (contract "dynamics"; see io/dynamics_report.hpp); `total_s`: the command's wall time.
 nlohmann::json to_json(const dyn::DynamicsSummary& s, const std::string& config, double total_s);
+
+/// reliability.json of `gearopt reliability`: the inputs' paths, every figure of the summary, the nominal
+/// relief (relief_json on the input's pair) and the geometry's warnings.
+nlohmann::json reliability_json(const reliability::ReliabilitySummary& s, const ReliabilityInput& input);
 
 }  // namespace gearopt::io
