@@ -62,7 +62,7 @@ add_custom_command(OUTPUT ${GEAROPT_CODE_HASH_HEADER}
   DEPENDS ${GEAROPT_COMPLIANCE_CODE} ${PROJECT_SOURCE_DIR}/cmake/hash_sources.cmake
   COMMENT "Hashing the FE compliance code" VERBATIM)
 add_library(gearopt_lib STATIC ${GEAROPT_LIB_SOURCES} ${GEAROPT_CODE_HASH_HEADER})
-set_target_properties(gearopt_lib PROPERTIES UNITY_BUILD_BATCH_SIZE 14)  # ~4 batches: both cores busy
+set_target_properties(gearopt_lib PROPERTIES UNITY_BUILD_BATCH_SIZE 16)  # 4 batches up to 64 files: both cores busy, each header parsed 4 times
 target_include_directories(gearopt_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                            PRIVATE ${CHOLMOD_INCLUDE_DIR} ${PROJECT_BINARY_DIR}/generated)
 # toml++ and nlohmann-json are PRIVATE: no header under include/ includes them (the TOML reader is
