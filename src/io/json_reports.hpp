@@ -1,5 +1,5 @@
-// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, the relief and
-// geometry objects of result.json) and the reader of result.json files.
+// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, reliability.json,
+// the relief and geometry objects of result.json) and the reader of result.json files.
 //
 // Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header, so no public header
 // under include/ includes it. src/app/ and tests/ reach this file through their include path
@@ -7,11 +7,14 @@
 #pragma once
 
 #include <gearopt/contact/ltca.hpp>
+#include <gearopt/contact/ste_run.hpp>
 #include <gearopt/contact/stiffness.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
+#include <gearopt/geometry/run.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/reliability_report.hpp>
 #include <gearopt/io/report.hpp>
 
 #include <nlohmann/json.hpp>
@@ -25,25 +28,29 @@ namespace gearopt::io {
 /// The geometry object of geometry.json / ste.json (contract "geometry").
 nlohmann::json geometry_json(const PairGeometry& g);
 
+/// geometry.json: the geometry object, the relief object and `config` (the case file read).
+nlohmann::json to_json(const GeometrySummary& s, const std::string& config);
+
 /// Relief design as JSON (roll angles in degrees, root_end_roll_deg = start of active profile).
 nlohmann::json relief_json(const ReliefDesign& d, const PairGeometry& g);
 
 /// Parses a JSON file (a result.json); a missing file or bad JSON is an InputError naming the file.
 nlohmann::json read_json_file(const std::string& path);
 
-/// ste.json (contract "ste").
-nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
-                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t);
+/// ste.json (contract "ste"): the run, `config` (the case file read) and the geometry's warnings.
+nlohmann::json to_json(const contact::SteRunSummary& s, const std::string& config);
 
 /// The tooth-pair stiffness block of ste.json; `model` is empty at zero torque (nothing carries load).
 nlohmann::json stiffness_json(const std::optional<contact::ToothPairStiffness>& model, const contact::IsoStiffness& iso);
 
-/// harris.json: design_torque_Nmm, the levels and per design the arrays of torque_Nmm, peak_to_peak_um,
-/// mean_um, harmonic_objective_um, harmonics_um and where its peak-to-peak is smallest and largest.
-nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairGeometry& g, double design_torque_Nmm);
+/// harris.json (see io/harris_report.hpp); `total_s`: the command's wall time.
+nlohmann::json to_json(const contact::HarrisSummary& s, const std::string& config, double total_s);
 
-/// dynamics.json (contract "dynamics").
-nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
-                             const DynamicsSettings& s);
+/// dynamics.json (contract "dynamics"; see io/dynamics_report.hpp); `total_s`: the command's wall time.
+nlohmann::json to_json(const dyn::DynamicsSummary& s, const std::string& config, double total_s);
+
+/// reliability.json of `gearopt reliability`: the inputs' paths, every figure of the summary, the nominal
+/// relief (relief_json on the input's pair) and the geometry's warnings.
+nlohmann::json reliability_json(const reliability::ReliabilitySummary& s, const ReliabilityInput& input);
 
 }  // namespace gearopt::io

@@ -1,12 +1,16 @@
-// geometry.json and the calculation sheet (see the header).
+// geometry.json and the calculation sheet, ste.json and the STE report and plots, and the outputs of
+// `gearopt geometry` (see io/report.hpp, io/geometry_report.hpp).
 #include <gearopt/io/report.hpp>
 #include <gearopt/common/units.hpp>
+#include <gearopt/io/geometry_report.hpp>
+#include <gearopt/io/output.hpp>
 
 #include "json_reports.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -163,14 +167,14 @@ std::string calculation_sheet(const PairGeometry& g, const ReliefDesign& d, cons
     return s.str();
 }
 
-}  // namespace gearopt::io
 
-#include <gearopt/io/output.hpp>
-
-namespace gearopt::io {
-
-nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& relief, double torque_Nmm,
-                        const contact::SteEvaluation& e, const contact::SteSummary& s, const SteTiming& t) {
+nlohmann::json to_json(const contact::SteRunSummary& run, const std::string& config) {
+    const contact::MeshModel& model = *run.model;
+    const ReliefDesign& relief = run.relief;
+    const double torque_Nmm = run.torque_Nmm;
+    const contact::SteEvaluation& e = run.evaluation;
+    const contact::SteSummary& s = run.ste;
+    const contact::SteTiming& t = run.timing;
     const PairGeometry& g = model.geometry();
     nlohmann::json harm = nlohmann::json::array(), phases = nlohmann::json::array();
     for (const auto& h : s.harmonics_um) harm.push_back(h.amplitude), phases.push_back(h.phase);
@@ -231,7 +235,14 @@ nlohmann::json ste_json(const contact::MeshModel& model, const ReliefDesign& rel
              {{"compliance_s", t.compliance_s},
               {"compliance_cached", t.compliance_cached},
               {"evaluation_ms", t.evaluation_ms},
-              {"evaluation_repeats", t.evaluation_repeats}}}};
+              {"evaluation_repeats", t.evaluation_repeats}}},
+            {"tooth_pair_stiffness", stiffness_json(run.pair_stiffness, run.iso)},
+            {"config", config},
+            {"warnings", g.warnings}};
+}
+
+std::string ste_json_text(const contact::SteRunSummary& s, const std::string& config) {
+    return to_json(s, config).dump(2) + "\n";
 }
 
 std::string ste_csv(const contact::MeshModel& model, const contact::SteEvaluation& e) {
@@ -279,8 +290,10 @@ SteCurve ste_curve(const contact::MeshModel& model, const contact::SteEvaluation
     return c;
 }
 
-std::string ste_report(const contact::MeshModel& model, const contact::SteSummary& s, const SteTiming& t) {
-    const PairGeometry& g = model.geometry();
+std::string ste_report(const contact::SteRunSummary& run) {
+    const contact::SteSummary& s = run.ste;
+    const contact::SteTiming& t = run.timing;
+    const PairGeometry& g = run.geometry();
     std::ostringstream o;
     char b[200];
     auto put = [&](const char* label, double v, const char* unit, int prec = 4) {
@@ -315,6 +328,112 @@ std::string ste_report(const contact::MeshModel& model, const contact::SteSummar
     put("compliance (both gears)", t.compliance_s, t.compliance_cached ? "s (cached)" : "s (computed)", 3);
     put("one evaluation (median)", t.evaluation_ms, "ms", 3);
     return o.str();
+}
+
+PlotSpec ste_plot(const contact::SteRunSummary& run) {
+    const contact::MeshModel& model = *run.model;
+    const contact::SteEvaluation& e = run.evaluation;
+    PlotSpec ste{"Static transmission error over one mesh cycle", "pinion roll angle [deg]",
+                 "STE on the line of action [um]", {}, false, false, false, "", 900, 500};
+    const SteCurve sc = ste_curve(model, e);
+    Series curve{"STE (p-p " + num(run.ste.peak_to_peak_um, 4) + " um)", sc.roll_deg, sc.ste_um, "lines lw 2"};
+    Series samples{std::to_string(e.positions.size()) + " mesh positions", {}, {}, "points pt 7 ps 0.5"};
+    for (size_t i = 0; i < e.positions.size(); ++i) {
+        samples.x.push_back(model.pinion_roll(static_cast<int>(i)) * kDegPerRad);
+        samples.y.push_back(e.positions[i].ste_um);
+    }
+    Series located{"located profile ends, contact changes, extrema", {}, {}, "points pt 6 ps 1.2 lw 2"};
+    for (const auto& p : e.curve_points)
+        located.x.push_back(p.L0 / model.geometry().pinion.rb * kDegPerRad), located.y.push_back(1e3 * p.ste_mm);
+    ste.series = {curve, samples};
+    if (!located.x.empty()) ste.series.push_back(located);
+    return ste;
+}
+
+PlotSpec load_sharing_plot(const contact::SteRunSummary& run) {
+    const contact::MeshModel& model = *run.model;
+    const contact::SteEvaluation& e = run.evaluation;
+    PlotSpec load{"Load sharing", "pinion roll angle of pair 0 [deg]", "share of the load T1/r_b1", {}, false, false,
+                  false, "set yrange [0:1.05]", 900, 500};
+    std::map<int, Series> pairs;
+    for (size_t i = 0; i < e.positions.size(); ++i) {
+        const auto& cands = model.positions()[i].candidates;
+        for (size_t k = 0; k < cands.size(); ++k) {
+            auto& sr = pairs[cands[k].pair];
+            sr.title = "pair " + std::to_string(cands[k].pair);
+            sr.style = "lines lw 2";
+            sr.x.push_back(model.pinion_roll(static_cast<int>(i)) * kDegPerRad);
+            sr.y.push_back(e.total_load_N > 0 ? e.positions[i].loads_N[k] / e.total_load_N : 0.0);
+        }
+    }
+    for (auto& [n, sr] : pairs) load.series.push_back(sr);
+    return load;
+}
+
+PlotSpec ste_spectrum_plot(const contact::SteRunSummary& run) {
+    PlotSpec spec{"STE spectrum", "harmonic of the mesh frequency", "amplitude [um]", {}, false, false, false,
+                  "set boxwidth 0.6\nset style fill solid 0.7\nset xtics 1", 900, 500};
+    Series bars{"STE harmonics", {}, {}, "boxes"};
+    const auto& h = run.ste.harmonics_um;
+    for (size_t j = 0; j < h.size(); ++j) bars.x.push_back(j + 1.0), bars.y.push_back(h[j].amplitude);
+    spec.series.push_back(bars);
+    return spec;
+}
+
+}  // namespace gearopt::io
+
+// ---- outputs of `gearopt geometry` (io/geometry_report.hpp) ----
+
+namespace gearopt::io {
+
+nlohmann::json to_json(const GeometrySummary& s, const std::string& config) {
+    nlohmann::json j = geometry_json(s.geometry);
+    j["config"] = config;
+    j["relief"] = relief_json(s.relief, s.geometry);
+    return j;
+}
+
+std::string geometry_json_text(const GeometrySummary& s, const std::string& config) {
+    return to_json(s, config).dump(2) + "\n";
+}
+
+std::string profile_csv(const GeometrySummary& s) {
+    CsvTable t{{"gear", "side", "segment", "x_mm", "y_mm", "roll_angle_deg", "relief_um"}, {}};
+    for (int gi = 0; gi < 2; ++gi)
+        for (const auto& p : s.profile[gi])
+            t.add({gi == 0 ? "pinion" : "gear", p.side < 0 ? "left" : "right", p.segment, num(p.x_mm), num(p.y_mm),
+                   num(p.roll_deg), num(p.relief_um)});
+    return t.str();
+}
+
+std::string kchart_csv(const GeometrySummary& s) {
+    CsvTable t{{"gear", "roll_angle_deg", "diameter_mm", "relief_um"}, {}};
+    for (const auto& p : s.kchart)
+        t.add({p.gear_index == 0 ? "pinion" : "gear", num(p.roll_deg), num(p.diameter_mm), num(p.relief_um)});
+    return t.str();
+}
+
+PlotSpec kchart_plot(const std::vector<KChartPoint>& points, std::string title) {
+    PlotSpec k{std::move(title), "roll angle [deg]", "deviation from the involute [um]", {}, false, false, false, "", 900, 500};
+    k.series = {{"pinion", {}, {}, "lines lw 2"}, {"gear", {}, {}, "lines lw 2"}};
+    for (const auto& p : points) k.series[p.gear_index].x.push_back(p.roll_deg), k.series[p.gear_index].y.push_back(-p.relief_um);
+    return k;
+}
+
+PlotSpec mesh_plot(const GeometrySummary& s) {
+    const PairGeometry& g = s.geometry;
+    PlotSpec mesh{"Tooth profiles in mesh at the operating pitch point", "x [mm]", "y [mm]", {}, true, false,
+                  false, "", 900, 800};
+    for (const PlacedTooth& t : s.mesh) {
+        const bool pinion = t.gear_index == 0;
+        mesh.series.push_back({t.tooth == 0 ? (pinion ? "pinion" : "gear") : "", t.x_mm, t.y_mm,
+                               pinion ? "lines lc rgb '#1f77b4' lw 1.5" : "lines lc rgb '#d62728' lw 1.5"});
+    }
+    const double ymin = g.r_w1 - 1.6 * g.pinion.m * 2.5, ymax = g.r_w1 + 1.6 * g.pinion.m * 2.5;
+    mesh.extra = "set xrange [" + num(-(ymax - ymin) / 2) + ":" + num((ymax - ymin) / 2) + "]\nset yrange [" +
+                 num(ymin) + ":" + num(ymax) + "]\nset label 'P' at 0.3," + num(g.r_w1) +
+                 "\nset object circle at 0," + num(g.r_w1) + " size 0.15 fc rgb 'black' fs solid";
+    return mesh;
 }
 
 }  // namespace gearopt::io
