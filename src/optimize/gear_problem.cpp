@@ -4,7 +4,9 @@
 
 #include <gearopt/common/error.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <numbers>
 
 namespace gearopt::opt {
@@ -48,6 +50,66 @@ std::vector<std::size_t> GearReliefProblem::paper_string_order() {
     // side; this order (pinion tip, pinion root, gear root, gear tip) sets both pairs two groups apart,
     // the largest distance both can have at once in a string of four groups.
     return {0, 1, 2, 3, 6, 7, 4, 5};
+}
+
+std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::span<const double> x) const {
+    if (x.size() != 8) throw std::invalid_argument("GearReliefProblem::alternative_designs: a design has 8 parameters");
+    const PairGeometry& g = model_->geometry();
+    const double rb1 = g.pinion.rb, rb2 = g.gear.rb;
+    // Lengths on the line of action from the path ends: L_Ca from the tip, L_Cf from the start of active profile.
+    const double pinion_tip = rb1 * (g.roll1.tip - x[0] * kRadPerDeg), gear_root = rb2 * (x[6] * kRadPerDeg - g.roll2.sap);
+    const double pinion_root = rb1 * (x[2] * kRadPerDeg - g.roll1.sap), gear_tip = rb2 * (g.roll2.tip - x[4] * kRadPerDeg);
+    const double recess_mag = x[1] + x[7], recess_len = x[1] >= x[7] ? pinion_tip : gear_root;
+    const double approach_mag = x[3] + x[5], approach_len = x[3] >= x[5] ? pinion_root : gear_tip;
+    const std::vector<double> base(x.begin(), x.end());
+    std::vector<std::vector<double>> out;
+    auto add = [&](std::vector<double> y, std::size_t emptied) {
+        // Already (nearly) on the other gear only: the transfer is x itself, not worth a polish.
+        if (base[emptied] <= 0.01 * (bounds_.upper[emptied] - bounds_.lower[emptied])) return;
+        for (std::size_t k = 0; k < 8; ++k) y[k] = std::clamp(y[k], bounds_.lower[k], bounds_.upper[k]);
+        out.push_back(std::move(y));
+    };
+    {  // recess onto the gear's root; the pinion's tip relief off (its start back at the tip)
+        std::vector<double> y = base;
+        y[0] = bounds_.upper[0], y[1] = 0.0, y[7] = recess_mag, y[6] = (g.roll2.sap + recess_len / rb2) * kDegPerRad;
+        add(y, 1);
+    }
+    {  // recess onto the pinion's tip
+        std::vector<double> y = base;
+        y[6] = bounds_.lower[6], y[7] = 0.0, y[1] = recess_mag, y[0] = (g.roll1.tip - recess_len / rb1) * kDegPerRad;
+        add(y, 7);
+    }
+    {  // approach onto the pinion's root
+        std::vector<double> y = base;
+        y[4] = bounds_.upper[4], y[5] = 0.0, y[3] = approach_mag, y[2] = (g.roll1.sap + approach_len / rb1) * kDegPerRad;
+        add(y, 5);
+    }
+    {  // approach onto the gear's tip
+        std::vector<double> y = base;
+        y[2] = bounds_.lower[2], y[3] = 0.0, y[5] = approach_mag, y[4] = (g.roll2.tip - approach_len / rb2) * kDegPerRad;
+        add(y, 3);
+    }
+    // Long and short relief: each end's reliefs (both gears) 1.5 times longer, and 1.5 times shorter, on
+    // the line of action, magnitudes kept. Chosen on case D, seeds 1-60: factor 1.2 / 1.35 / 1.5 / 1.8 gave
+    // 65 / 73 / 77 / 78 % of the runs within 1 % of the best-known (58 % without these moves; README).
+    constexpr double kLengthFactor = 1.5;
+    for (const double f : {kLengthFactor, 1.0 / kLengthFactor}) {
+        for (const bool recess : {true, false}) {
+            const double mag = recess ? recess_mag : approach_mag;
+            if (mag <= 0.01 * (bounds_.upper[1] - bounds_.lower[1])) continue;  // no relief at that end
+            std::vector<double> y = base;
+            if (recess) {
+                y[0] = (g.roll1.tip - f * pinion_tip / rb1) * kDegPerRad;
+                y[6] = (g.roll2.sap + f * gear_root / rb2) * kDegPerRad;
+            } else {
+                y[2] = (g.roll1.sap + f * pinion_root / rb1) * kDegPerRad;
+                y[4] = (g.roll2.tip - f * gear_tip / rb2) * kDegPerRad;
+            }
+            for (std::size_t k = 0; k < 8; ++k) y[k] = std::clamp(y[k], bounds_.lower[k], bounds_.upper[k]);
+            out.push_back(std::move(y));
+        }
+    }
+    return out;
 }
 
 ReliefDesign GearReliefProblem::design(std::span<const double> x) const {

@@ -107,10 +107,13 @@ namespace {
 // where a relief start sits on a contact change, with the extremes balanced there), each reached exactly by
 // the minimax polish in about 100 evaluations, so restarting the polish from perturbed copies of the best
 // design reaches better basins more often than CMA-ES generations or random starts do (README, Optimizer).
-// Each hop perturbs hop_coordinates random coordinates of the best design by up to +-hop_step (scaled),
-// polishes coarsely, and the recorder keeps the better point. Stops when `end` is reached; returns the hops.
+// Whenever the best design changes, the hops first start from its alternative designs (the problem's
+// structure, Problem::alternative_designs: for gear relief the mate transfers, which reach the basins
+// where a relief sits on the other gear of its end of the path). Otherwise a hop perturbs hop_coordinates
+// random coordinates of the best design by up to +-hop_step (scaled). Each start is polished coarsely and
+// the recorder keeps the better point. Stops when `end` is reached; returns the hops.
 struct HopCount {
-    std::size_t hops = 0, improved = 0;
+    std::size_t hops = 0, improved = 0, alternatives = 0;
 };
 
 HopCount basin_hopping(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, PipelineResult* res) {
@@ -129,8 +132,23 @@ HopCount basin_hopping(EvaluationRecorder& rec, const PipelineOptions& o, std::s
     };
     polish_to(rec.best_x());
     std::vector<std::size_t> order(d);
+    std::vector<std::vector<double>> alternatives;  // of the best design, tried first (last entry first)
+    double alternatives_of = kInf;
     while (rec.evaluations() + std::max(kMinHop, 2 * d + 4) <= end) {
         const double before = rec.best_value();
+        if (before < alternatives_of) {  // a new best: its alternative designs first
+            alternatives_of = before;
+            alternatives = rec.problem().alternative_designs(rec.best_x());
+            std::reverse(alternatives.begin(), alternatives.end());
+        }
+        if (!alternatives.empty()) {
+            const std::vector<double> z = std::move(alternatives.back());
+            alternatives.pop_back();
+            polish_to(z);
+            ++h.hops, ++h.alternatives;
+            if (rec.best_value() < before) ++h.improved;
+            continue;
+        }
         std::vector<double> y = rec.best_x();
         std::iota(order.begin(), order.end(), std::size_t{0});
         for (std::size_t k = d - 1; k > 0; --k) std::swap(order[k], order[rng.below(k + 1)]);  // Fisher-Yates
@@ -291,6 +309,7 @@ void finish_with_hops(EvaluationRecorder& rec, const PipelineOptions& o, std::si
     const std::size_t fine = rec.evaluations() - hop_end;
     const HopCount more = basin_hopping(rec, o, end, &res);
     res.hops = h.hops + more.hops;
+    res.hops_alternative = h.alternatives + more.alternatives;
     res.hops_improved = h.improved + more.improved;
     res.polish_evaluations += fine;
     res.hop_evaluations = rec.evaluations() - e0 - fine;

@@ -82,6 +82,8 @@ void EvaluationRecorder::record(const std::vector<double>& x, const Evaluation& 
     }
 }
 
+std::vector<std::vector<double>> Problem::alternative_designs(std::span<const double>) const { return {}; }
+
 std::optional<CurveEvaluation> Problem::evaluate_curve(std::span<const double> /*x*/) const {
     throw std::logic_error("Problem '" + name() + "' has no curve (has_curve() is false)");
 }

@@ -36,6 +36,17 @@ public:
     /// point of the continuous curve [µm], matched between evaluations by kind and position L0.
     bool has_curve() const override { return objective_ == GearObjective::peak_to_peak; }
     std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
+    /// Mate transfers (docs/theory.md, basin hopping): a tip relief of one gear and the root relief of the
+    /// other act on the same end of the path of contact (the pinion's tip and the gear's start of active
+    /// profile at E, recess; the gear's tip and the pinion's start of active profile at A, approach), with the
+    /// same length on the line of action. For each end, both reliefs are moved onto one of the two gears:
+    /// magnitude = the sum, length = that of the larger one; the other end is kept. Under load they differ
+    /// (contact beyond the path meets a relieved root or a cut-back tip corner), which is why both forms
+    /// are worth a polish. Then long and short relief: each relieved end's reliefs 1.5 times longer and 1.5
+    /// times shorter on the line of action, magnitudes kept (the classic long/short relief choice). Up to
+    /// eight designs, transfers first; a transfer that leaves x as it is (the end already relieved on that
+    /// gear only) is left out.
+    std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override;
 
     /// The relief design of parameter vector `x` (8 values, problem units).
     ReliefDesign design(std::span<const double> x) const;

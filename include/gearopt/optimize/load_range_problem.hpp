@@ -41,6 +41,10 @@ public:
     double combine(const std::vector<double>& pp_um) const;
     const std::vector<double>& torques_Nmm() const { return torques_; }
     const LoadRangeSettings& settings() const { return settings_; }
+    /// The nominal problem's mate transfers (the same parameters and bounds).
+    std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override {
+        return nominal_->alternative_designs(x);
+    }
     const GearReliefProblem& nominal() const { return *nominal_; }
 
 private:

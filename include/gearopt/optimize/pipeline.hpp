@@ -80,7 +80,8 @@ struct PipelineResult {
     std::size_t ga_evaluations = 0, global_evaluations = 0, polish_evaluations = 0;
     double ga_best = 0.0, global_best = 0.0;  ///< best after the GA / the CMA-ES phase
     std::size_t cmaes_runs = 0;
-    std::size_t hops = 0, hops_improved = 0;  ///< basin-hopping perturbations, and those that found a better design
+    std::size_t hops = 0, hops_improved = 0;  ///< basin-hopping starts, and those that found a better design
+    std::size_t hops_alternative = 0;         ///< of the hops: started from Problem::alternative_designs
     std::size_t hop_evaluations = 0;
     std::string polish_used;                  ///< "minimax", "bobyqa" or "none"
     std::string polish_stop_reason;

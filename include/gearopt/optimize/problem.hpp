@@ -60,6 +60,12 @@ public:
     /// failed. A minimax polish differentiates the entries one by one, matching them between evaluations
     /// by index or by (group, position). Default: not available (throws std::logic_error).
     [[nodiscard]] virtual std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const;
+
+    /// Designs that do nearly the job of x in another way, which no local method reaches from x (structure
+    /// the problem knows; docs/theory.md, basin hopping): e.g. a gear pair's relief moved onto the mating
+    /// gear, which acts on the same part of the path of contact. Starting points for a polish, not claims:
+    /// each is evaluated exactly like any other point. Inside the bounds. Default: none.
+    [[nodiscard]] virtual std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const;
 };
 
 /// Throws InputError unless the bounds are finite, ordered and of size dimension() >= 1.

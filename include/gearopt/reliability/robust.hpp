@@ -45,6 +45,10 @@ public:
     /// The mean and std behind evaluate(x).
     std::optional<RobustValue> statistics(std::span<const double> x) const;
     const RobustSettings& settings() const { return settings_; }
+    /// The nominal problem's mate transfers (the same parameters and bounds).
+    std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override {
+        return nominal_->alternative_designs(x);
+    }
     const opt::GearReliefProblem& nominal() const { return *nominal_; }
 
 private:
