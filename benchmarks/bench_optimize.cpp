@@ -114,12 +114,13 @@ int main(int argc, char** argv) {
 
     std::printf("\nSurrogate GA overhead per generation, 8-D, pool 200, 10 exact per generation, 100 generations\n");
     for (Correlation c : {Correlation::matern52, Correlation::gaussian}) {
+        GaOptions g;
+        g.bits_per_variable = {11, 6, 11, 6, 11, 6, 11, 6};
+        g.threads = 1;
         SurrogateGaOptions o;
-        o.ga.bits_per_variable = {11, 6, 11, 6, 11, 6, 11, 6};
-        o.ga.threads = 1;
         o.kriging.correlation = c;
         const auto t0 = Clock::now();
-        const GaResult r = run_surrogate_ga(zc, o);
+        const GaResult r = run_surrogate_ga(zc, g, o);
         const double total = seconds_since(t0);
         double fit = 0.0, fit_max = 0.0;
         for (const auto& h : r.history)

@@ -1,5 +1,5 @@
-// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, the relief and
-// geometry objects of result.json) and the reader of result.json files.
+// The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, result.json of
+// optimize, bench.json) and the reader of result.json files.
 //
 // Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header, so no public header
 // under include/ includes it. src/app/ and tests/ reach this file through their include path
@@ -12,7 +12,12 @@
 #include <gearopt/geometry/relief.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/bench_report.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/io/optimize_report.hpp>
 #include <gearopt/io/report.hpp>
+#include <gearopt/optimize/benchmark.hpp>
+#include <gearopt/optimize/gear_optimize.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -45,5 +50,12 @@ nlohmann::json harris_json(const std::vector<HarrisDesign>& designs, const PairG
 /// dynamics.json (contract "dynamics").
 nlohmann::json dynamics_json(const std::vector<DesignDynamics>& designs, const PairGeometry& g,
                              const DynamicsSettings& s);
+
+/// result.json of gearopt optimize (contract "optimize").
+nlohmann::json optimize_result_json(const opt::GearOptimizeSummary& s, const opt::GearOptimizeOptions& o,
+                                    const OptimizeRunFacts& f, const Case& cs);
+
+/// bench.json of gearopt bench.
+nlohmann::json bench_json(const opt::BenchSummary& s, const BenchFacts& f);
 
 }  // namespace gearopt::io

@@ -7,10 +7,6 @@
 
 namespace gearopt::io {
 
-std::string to_string(Strategy s) {
-    return s == Strategy::ga ? "ga" : s == Strategy::surrogate ? "surrogate" : "pipeline";
-}
-
 namespace {
 auto probability = [](double v) { return v >= 0 && v <= 1; };
 
@@ -29,7 +25,7 @@ namespace {
 // The pipeline's keys of [optimizer]: budget, phase shares and the CMA-ES / minimax-polish settings
 // (defaults: opt::PipelineOptions). Read after `polish` and `objective`.
 void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s) {
-    opt::PipelineOptions& p = s.pipeline;
+    opt::PipelineOptions& p = s.optimize.pipeline;
     p.budget = static_cast<std::size_t>(r.integer_or("budget", static_cast<long long>(p.budget),
                                                      [](long long v) { return v >= 10 && v <= 10000000; }, "10 <= budget <= 1e7"));
     p.ga_fraction = r.number_or("ga_fraction", p.ga_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
@@ -52,7 +48,7 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
     if (p.polish == opt::PolishKind::minimax && s.objective != opt::GearObjective::peak_to_peak)
         throw input_error(file, "optimizer.polish_method", "\"minimax\"",
                           "the rule: the minimax polish needs objective = \"peak_to_peak\"");
-    if (!s.polish) p.polish = opt::PolishKind::none;
+    if (!s.optimize.polish) p.polish = opt::PolishKind::none;
     p.cmaes.sigma0 = r.number_or("sigma0", p.cmaes.sigma0, [](double v) { return v > 0 && v <= 1; }, "0 < sigma0 <= 1 (scaled units)");
     p.cmaes.sigma_start = r.number_or("sigma_start", p.cmaes.sigma_start, [](double v) { return v > 0 && v <= 1; },
                                       "0 < sigma_start <= 1 (scaled units)");
@@ -78,21 +74,21 @@ void read_pipeline(const std::string& file, TableReader& r, OptimizeSettings& s)
 OptimizeSettings read_optimize_settings(const CaseConfig& config) {
     OptimizeSettings s;
     const std::string& f = config.path;
-    s.ga.bits_per_variable = opt::GearReliefProblem::paper_bits();
-    s.ga.string_order = opt::GearReliefProblem::paper_string_order();
+    s.optimize.ga.bits_per_variable = opt::GearReliefProblem::paper_bits();
+    s.optimize.ga.string_order = opt::GearReliefProblem::paper_string_order();
     // Surrogate defaults sized for the default run: 100 + 9 × 100 exact evaluations, then a polish of
     // at most 300 (≤ 1300 in all with the baseline and the final curve).
-    s.surrogate.exact_per_generation = 9;
-    s.surrogate.initial_design_size = 100;
-    s.polish_options.max_evaluations = 298;
-    s.polish_options.initial_step = 0.1;
+    s.optimize.surrogate.exact_per_generation = 9;
+    s.optimize.surrogate.initial_design_size = 100;
+    s.optimize.polish_options.max_evaluations = 298;
+    s.optimize.polish_options.initial_step = 0.1;
     if (config.relief.given) s.shape = config.relief.shape;
 
     if (const toml::table* t = document_of(config)["optimizer"].as_table()) {
         TableReader r(f, *t, "optimizer");
         const std::string st = r.string_or("strategy", "pipeline", {"ga", "surrogate", "pipeline"});
-        s.strategy = st == "ga" ? Strategy::ga : st == "surrogate" ? Strategy::surrogate : Strategy::pipeline;
-        s.polish = r.boolean_or("polish", true);
+        s.optimize.strategy = st == "ga" ? opt::OptimizeStrategy::ga : st == "surrogate" ? opt::OptimizeStrategy::surrogate : opt::OptimizeStrategy::pipeline;
+        s.optimize.polish = r.boolean_or("polish", true);
         const std::string objective = r.string_or("objective", "peak_to_peak", {"peak_to_peak", "harmonics", "load_range"});
         s.objective = objective == "harmonics" ? opt::GearObjective::harmonics : opt::GearObjective::peak_to_peak;
         if (objective == "load_range") {
@@ -103,50 +99,50 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
                                                                                                        : ReliefShape::parabolic;
         s.max_magnitude_um = r.number_or("max_magnitude_um", 40.0, [](double v) { return v > 0 && v <= 500; },
                                          "0 < max_magnitude_um <= 500");
-        s.ga.n_pop = static_cast<std::size_t>(r.integer_or("population", 50, [](long long v) { return v >= 4 && v % 2 == 0 && v <= 100000; },
+        s.optimize.ga.n_pop = static_cast<std::size_t>(r.integer_or("population", 50, [](long long v) { return v >= 4 && v % 2 == 0 && v <= 100000; },
                                                            "an even population of at least 4 strings"));
-        s.ga.n_iter = static_cast<std::size_t>(r.integer_or("iterations", 100, [](long long v) { return v >= 1 && v <= 100000; },
+        s.optimize.ga.n_iter = static_cast<std::size_t>(r.integer_or("iterations", 100, [](long long v) { return v >= 1 && v <= 100000; },
                                                             "1 <= iterations <= 100000"));
-        s.ga.p_c = r.number_or("crossover_probability", 0.6, probability, "0 <= p_c <= 1");
-        s.ga.p_m = r.number_or("mutation_probability", 0.033, probability, "0 <= p_m <= 1");
-        s.ga.c_mult = r.number_or("c_mult", 1.5, [](double v) { return v > 1 && v <= 100; }, "1 < c_mult <= 100");
-        s.ga.code = r.string_or("code", "standard", {"standard", "gray"}) == "gray" ? opt::BinaryCode::gray : opt::BinaryCode::standard;
+        s.optimize.ga.p_c = r.number_or("crossover_probability", 0.6, probability, "0 <= p_c <= 1");
+        s.optimize.ga.p_m = r.number_or("mutation_probability", 0.033, probability, "0 <= p_m <= 1");
+        s.optimize.ga.c_mult = r.number_or("c_mult", 1.5, [](double v) { return v > 1 && v <= 100; }, "1 < c_mult <= 100");
+        s.optimize.ga.code = r.string_or("code", "standard", {"standard", "gray"}) == "gray" ? opt::BinaryCode::gray : opt::BinaryCode::standard;
         const long long angle_bits = r.integer_or("roll_angle_bits", 11, [](long long v) { return v >= 1 && v <= 30; }, "1 <= bits <= 30");
         const long long mag_bits = r.integer_or("magnitude_bits", 6, [](long long v) { return v >= 1 && v <= 30; }, "1 <= bits <= 30");
         const auto a = static_cast<unsigned>(angle_bits), m = static_cast<unsigned>(mag_bits);
-        s.ga.bits_per_variable = {a, m, a, m, a, m, a, m};
-        s.ga.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, [](long long v) { return v >= 0; }, "seed >= 0"));
-        s.ga.threads = static_cast<unsigned>(r.integer_or("threads", 0, [](long long v) { return v >= 0 && v <= 256; }, "0 <= threads <= 256 (0 = all cores)"));
+        s.optimize.ga.bits_per_variable = {a, m, a, m, a, m, a, m};
+        s.optimize.ga.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, [](long long v) { return v >= 0; }, "seed >= 0"));
+        s.optimize.ga.threads = static_cast<unsigned>(r.integer_or("threads", 0, [](long long v) { return v >= 0 && v <= 256; }, "0 <= threads <= 256 (0 = all cores)"));
         read_pipeline(f, r, s);
         r.finish();
     }
     if (const toml::table* t = document_of(config)["surrogate"].as_table()) {
         TableReader r(f, *t, "surrogate");
-        s.surrogate.pool_size = static_cast<std::size_t>(r.integer_or("pool_size", 200, [](long long v) { return v >= 1 && v <= 100000; }, "1 <= pool_size <= 100000"));
-        s.surrogate.exact_per_generation = static_cast<std::size_t>(
+        s.optimize.surrogate.pool_size = static_cast<std::size_t>(r.integer_or("pool_size", 200, [](long long v) { return v >= 1 && v <= 100000; }, "1 <= pool_size <= 100000"));
+        s.optimize.surrogate.exact_per_generation = static_cast<std::size_t>(
             r.integer_or("exact_per_generation", 9, [](long long v) { return v >= 1; }, "exact_per_generation >= 1"));
-        s.surrogate.infill = r.string_or("infill", "lower_confidence_bound", {"mean", "lower_confidence_bound"}) == "mean" ? opt::Infill::mean
+        s.optimize.surrogate.infill = r.string_or("infill", "lower_confidence_bound", {"mean", "lower_confidence_bound"}) == "mean" ? opt::Infill::mean
                                                                                                         : opt::Infill::lower_confidence_bound;
-        s.surrogate.kappa = r.number_or("kappa", 1.0, [](double v) { return v >= 0 && v <= 10; }, "0 <= kappa <= 10");
-        s.surrogate.refit_period = static_cast<std::size_t>(r.integer_or("refit_period", 5, [](long long v) { return v >= 1; }, "refit_period >= 1"));
-        s.surrogate.initial_design_size = static_cast<std::size_t>(
+        s.optimize.surrogate.kappa = r.number_or("kappa", 1.0, [](double v) { return v >= 0 && v <= 10; }, "0 <= kappa <= 10");
+        s.optimize.surrogate.refit_period = static_cast<std::size_t>(r.integer_or("refit_period", 5, [](long long v) { return v >= 1; }, "refit_period >= 1"));
+        s.optimize.surrogate.initial_design_size = static_cast<std::size_t>(
             r.integer_or("initial_design", 100, [](long long v) { return v >= 4; }, "initial_design >= 4"));
-        s.surrogate.kriging.max_points = static_cast<std::size_t>(
+        s.optimize.surrogate.kriging.max_points = static_cast<std::size_t>(
             r.integer_or("training_cap", 300, [](long long v) { return v >= 10 && v <= 5000; }, "10 <= training_cap <= 5000"));
-        s.surrogate.kriging.correlation =
+        s.optimize.surrogate.kriging.correlation =
             r.string_or("correlation", "matern52", {"matern52", "gaussian"}) == "gaussian" ? opt::Correlation::gaussian : opt::Correlation::matern52;
-        s.surrogate.kriging.log_transform = r.boolean_or("log_transform", false);
+        s.optimize.surrogate.kriging.log_transform = r.boolean_or("log_transform", false);
         r.finish();
     }
     if (const toml::table* t = document_of(config)["polish"].as_table()) {
         TableReader r(f, *t, "polish");
         const std::string a = r.string_or("algorithm", "bobyqa", {"bobyqa", "sbplx", "nelder_mead"});
-        s.polish_options.algorithm = a == "bobyqa" ? opt::LocalAlgorithm::bobyqa
+        s.optimize.polish_options.algorithm = a == "bobyqa" ? opt::LocalAlgorithm::bobyqa
                                      : a == "sbplx" ? opt::LocalAlgorithm::sbplx
                                                     : opt::LocalAlgorithm::nelder_mead;
-        s.polish_options.max_evaluations = static_cast<std::size_t>(
+        s.optimize.polish_options.max_evaluations = static_cast<std::size_t>(
             r.integer_or("max_evaluations", 298, [](long long v) { return v >= 2 && v <= 1000000; }, "2 <= max_evaluations <= 1e6"));
-        s.polish_options.initial_step = r.number_or("initial_step", 0.1, [](double v) { return v > 0 && v <= 0.5; },
+        s.optimize.polish_options.initial_step = r.number_or("initial_step", 0.1, [](double v) { return v > 0 && v <= 0.5; },
                                                     "0 < initial_step <= 0.5 (scaled units)");
         r.finish();
     }
@@ -169,21 +165,19 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config) {
         throw InputError(f + ": [load_range] is read only with [optimizer] objective = \"load_range\"");
     require(!(s.load_range && s.robust), f, "optimizer.objective", "\"load_range\"",
             "the rule: the load-range and the robust objectives cannot be combined (remove [robust])");
-    s.surrogate.ga = s.ga;
-    s.pipeline.surrogate = s.surrogate;
-    s.pipeline.bobyqa = s.polish_options;
-    s.pipeline.seed = s.ga.seed;
-    s.pipeline.threads = s.ga.threads;
-    require(s.surrogate.exact_per_generation <= s.ga.n_pop - 1, f, "surrogate.exact_per_generation",
-            s.surrogate.exact_per_generation, "the rule: at most population − 1 = " + std::to_string(s.ga.n_pop - 1));
-    require(s.surrogate.pool_size >= s.surrogate.exact_per_generation, f, "surrogate.pool_size", s.surrogate.pool_size,
+    s.optimize.pipeline.bobyqa = s.optimize.polish_options;
+    s.optimize.pipeline.seed = s.optimize.ga.seed;
+    s.optimize.pipeline.threads = s.optimize.ga.threads;
+    require(s.optimize.surrogate.exact_per_generation <= s.optimize.ga.n_pop - 1, f, "surrogate.exact_per_generation",
+            s.optimize.surrogate.exact_per_generation, "the rule: at most population − 1 = " + std::to_string(s.optimize.ga.n_pop - 1));
+    require(s.optimize.surrogate.pool_size >= s.optimize.surrogate.exact_per_generation, f, "surrogate.pool_size", s.optimize.surrogate.pool_size,
             "the rule: pool_size >= exact_per_generation");
-    require(s.surrogate.initial_design_size >= s.ga.n_pop, f, "surrogate.initial_design", s.surrogate.initial_design_size,
+    require(s.optimize.surrogate.initial_design_size >= s.optimize.ga.n_pop, f, "surrogate.initial_design", s.optimize.surrogate.initial_design_size,
             "the rule: initial_design >= population");
-    backstop(f, [&] { s.ga.validate(8); });
-    backstop(f, [&] { s.surrogate.validate(8); });
-    backstop(f, [&] { s.polish_options.validate(); });
-    backstop(f, [&] { s.pipeline.validate(8); });
+    backstop(f, [&] { s.optimize.ga.validate(8); });
+    backstop(f, [&] { s.optimize.surrogate.validate(8, s.optimize.ga); });
+    backstop(f, [&] { s.optimize.polish_options.validate(); });
+    backstop(f, [&] { s.optimize.pipeline.validate(8); });
     return s;
 }
 

@@ -1,30 +1,17 @@
-// Benchmark statistics and method runners (see benchmark.hpp for the conventions).
+// Benchmark statistics and the whole benchmark run (see benchmark.hpp for the conventions); the methods
+// are in bench_methods.cpp.
 #include "gearopt/optimize/benchmark.hpp"
 #include "gearopt/common/units.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <memory>
-#include <nlopt.hpp>
 #include <thread>
 
 #include "gearopt/common/error.hpp"
 #include "gearopt/optimize/random.hpp"
-#include "gearopt/optimize/run.hpp"
 
-#ifdef GEAROPT_HAVE_PAGMO
-#include <pagmo/algorithm.hpp>
-#include <pagmo/algorithms/cmaes.hpp>
-#include <pagmo/algorithms/de.hpp>
-#include <pagmo/algorithms/pso.hpp>
-#include <pagmo/algorithms/sade.hpp>
-#include <pagmo/algorithms/sga.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-#endif
 
 namespace gearopt::opt {
 
@@ -186,278 +173,6 @@ BreakEven break_even(std::span<const BenchRun> surrogate, std::span<const BenchR
     return b;
 }
 
-// ---------------------------------------------------------------------------------------------------
-// Methods
-
-namespace {
-const std::vector<std::string> kPagmoMethods = {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso"};
-// The default pipeline and its variants (pipeline.hpp); each differs from "pipeline" in one setting.
-const std::vector<std::string> kPipelineMethods = {"pipeline",      "pipeline-bobyqa", "pipeline-nopolish",
-                                                   "pipeline-ga",   "pipeline-noga",    "pipeline-1polish", "cmaes-ipop",
-                                                   "pipeline-lambda10", "pipeline-snap", "pipeline-prescreen"};
-}
-
-std::vector<std::string> benchmark_methods() {
-    std::vector<std::string> m = kPipelineMethods;
-    m.insert(m.end(), {"paper-ga", "paper-ga+polish", "surrogate-ga", "surrogate-ga+polish", "nlopt-crs2", "nlopt-isres",
-                       "nlopt-direct-l", "nlopt-esch", "nlopt-mlsl-bobyqa"});
-#ifdef GEAROPT_HAVE_PAGMO
-    m.insert(m.end(), kPagmoMethods.begin(), kPagmoMethods.end());
-    m.push_back("pagmo-cmaes+polish");
-#endif
-    m.push_back("random-search");
-    return m;
-}
-
-std::vector<std::pair<std::string, std::string>> skipped_methods() {
-    std::vector<std::pair<std::string, std::string>> s;
-#ifndef GEAROPT_HAVE_PAGMO
-    for (const auto& m : kPagmoMethods) s.emplace_back(m, "gearopt was built without pagmo2 (find_package(Pagmo) failed)");
-#endif
-    return s;
-}
-
-namespace {
-
-// NLopt global peers on the box scaled to [0,1]^d. No exception crosses the C callback: it is stored,
-// the run force-stopped and the exception rethrown afterwards. A failed evaluation returns a finite
-// penalty (worst + max(1, |worst - best|)).
-struct NloptContext {
-    EvaluationRecorder* recorder = nullptr;
-    Bounds bounds;
-    std::size_t budget = 0;
-    double best = kInf, worst = -kInf;
-    std::exception_ptr error;
-    nlopt::opt* opt = nullptr;
-};
-
-double nlopt_callback(unsigned d, const double* u, double* /*grad: derivative-free*/, void* data) {
-    auto* c = static_cast<NloptContext*>(data);
-    try {
-        if (c->recorder->evaluations() >= c->budget) {
-            c->opt->force_stop();
-            return std::isfinite(c->best) ? c->best : 1e300;
-        }
-        std::vector<double> x(d);
-        for (unsigned k = 0; k < d; ++k)
-            x[k] = std::clamp(c->bounds.lower[k] + std::clamp(u[k], 0.0, 1.0) * (c->bounds.upper[k] - c->bounds.lower[k]),
-                              c->bounds.lower[k], c->bounds.upper[k]);
-        const Evaluation e = c->recorder->evaluate(x);
-        if (!e.ok) return std::isfinite(c->best) ? c->worst + std::max(1.0, std::abs(c->worst - c->best)) : 1e300;
-        c->worst = std::max(c->worst, e.value);
-        c->best = std::min(c->best, e.value);
-        return e.value;
-    } catch (...) {
-        c->error = std::current_exception();
-        c->opt->force_stop();
-        return 0.0;
-    }
-}
-
-void run_nlopt(EvaluationRecorder& recorder, nlopt::algorithm algorithm, std::uint64_t seed, std::size_t budget) {
-    const std::size_t d = recorder.problem().dimension();
-    nlopt::opt opt(algorithm, static_cast<unsigned>(d));
-    NloptContext ctx;
-    ctx.recorder = &recorder;
-    ctx.bounds = recorder.problem().bounds();
-    ctx.budget = budget;
-    ctx.opt = &opt;
-    opt.set_lower_bounds(std::vector<double>(d, 0.0));
-    opt.set_upper_bounds(std::vector<double>(d, 1.0));
-    opt.set_min_objective(nlopt_callback, &ctx);
-    opt.set_maxeval(static_cast<int>(budget));
-    nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(d));
-    if (algorithm == nlopt::G_MLSL_LDS) {
-        local.set_xtol_abs(1e-6);
-        local.set_maxeval(static_cast<int>(std::max<std::size_t>(50, budget / 10)));
-        opt.set_local_optimizer(local);
-    }
-    seed_nlopt_generator(seed);  // CRS2, ISRES, ESCH and MLSL draw from NLopt's global generator
-    std::vector<double> u(d, 0.5);
-    if (algorithm != nlopt::GN_DIRECT_L) {  // a seeded random start (DIRECT ignores the start)
-        Rng rng(seed);
-        for (double& v : u) v = rng.uniform();
-    }
-    double f = 0.0;
-    try {
-        opt.optimize(u, f);
-    } catch (const nlopt::forced_stop&) {
-    } catch (const nlopt::roundoff_limited&) {
-    } catch (const std::exception&) {
-        if (!ctx.error) throw;
-    }
-    if (ctx.error) std::rethrow_exception(ctx.error);
-}
-
-#ifdef GEAROPT_HAVE_PAGMO
-// pagmo2 peers through a user-defined problem on the unit box. pagmo cannot be stopped from inside, so
-// evaluations beyond the budget are answered with the worst value seen, without an exact evaluation
-// (they are not recorded). Failures get the same finite penalty as the NLopt peers.
-struct PagmoAdapter {
-    EvaluationRecorder* recorder = nullptr;
-    Bounds bounds;
-    std::size_t budget = 0;
-    std::shared_ptr<std::pair<double, double>> best_worst;  // shared by pagmo's copies of the problem
-
-    pagmo::vector_double fitness(const pagmo::vector_double& u) const {
-        auto& [best, worst] = *best_worst;
-        const double penalty = std::isfinite(best) ? worst + std::max(1.0, std::abs(worst - best)) : 1e300;
-        if (recorder->evaluations() >= budget) return {penalty};
-        std::vector<double> x(u.size());
-        for (std::size_t k = 0; k < u.size(); ++k)
-            x[k] = std::clamp(bounds.lower[k] + std::clamp(u[k], 0.0, 1.0) * (bounds.upper[k] - bounds.lower[k]),
-                              bounds.lower[k], bounds.upper[k]);
-        const Evaluation e = recorder->evaluate(x);
-        if (!e.ok) return {penalty};
-        best = std::min(best, e.value);
-        worst = std::max(worst, e.value);
-        return {e.value};
-    }
-    [[nodiscard]] std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-        const std::size_t d = bounds.lower.size();
-        return {pagmo::vector_double(d, 0.0), pagmo::vector_double(d, 1.0)};
-    }
-};
-
-void run_pagmo(EvaluationRecorder& recorder, const std::string& method, std::uint64_t seed, std::size_t budget) {
-    constexpr unsigned pop_size = 20;
-    require(budget >= 2 * pop_size, "gearopt bench", method + " budget", budget, "budget >= 40");
-    PagmoAdapter a;
-    a.recorder = &recorder;
-    a.bounds = recorder.problem().bounds();
-    a.budget = budget;
-    a.best_worst = std::make_shared<std::pair<double, double>>(kInf, -kInf);
-    const auto gens = static_cast<unsigned>((budget - pop_size + pop_size - 1) / pop_size);
-    const auto s = static_cast<unsigned>(seed);
-    pagmo::algorithm algo;
-    if (method == "pagmo-sga") algo = pagmo::algorithm(pagmo::sga(gens, .9, 1., .02, 1., 2u, "exponential", "polynomial", "tournament", s));
-    else if (method == "pagmo-de") algo = pagmo::algorithm(pagmo::de(gens, 0.8, 0.9, 2u, 0.0, 0.0, s));
-    else if (method == "pagmo-sade") algo = pagmo::algorithm(pagmo::sade(gens, 2u, 1u, 0.0, 0.0, false, s));
-    else if (method == "pagmo-cmaes") algo = pagmo::algorithm(pagmo::cmaes(gens, -1, -1, -1, -1, 0.3, 0.0, 0.0, false, true, s));
-    else algo = pagmo::algorithm(pagmo::pso(gens, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false, s));
-    pagmo::population pop(pagmo::problem(a), pop_size, s);
-    pop = algo.evolve(pop);
-}
-#endif
-
-std::size_t ga_iterations(std::size_t budget, std::size_t n_pop, const std::string& method) {
-    const std::size_t gens = budget / n_pop;
-    require(gens >= 2, "gearopt bench", method + " budget", budget, "budget >= 2 * population (" + std::to_string(2 * n_pop) + ")");
-    return gens - 1;
-}
-
-std::size_t surrogate_iterations(std::size_t budget, const SurrogateGaOptions& s, const std::string& method) {
-    require(budget >= s.initial_design_size + s.exact_per_generation, "gearopt bench", method + " budget", budget,
-            "budget >= initial design + exact evaluations per generation (" +
-                std::to_string(s.initial_design_size + s.exact_per_generation) + ")");
-    return (budget - s.initial_design_size) / s.exact_per_generation;
-}
-
-PipelineOptions pipeline_variant(const std::string& method, const BenchSettings& settings, std::uint64_t seed,
-                                 std::size_t budget) {
-    PipelineOptions p = settings.pipeline;
-    p.budget = budget;
-    p.seed = seed;
-    p.threads = settings.threads;
-    if (method == "pipeline-bobyqa") p.polish = PolishKind::bobyqa;
-    if (method == "pipeline-nopolish") p.polish = PolishKind::none, p.polish_fraction = 0.0;
-    if (method == "pipeline-ga") p.ga_fraction = 0.25;  // a surrogate-GA screening phase first
-    if (method == "pipeline-noga") p.ga_fraction = 0.0;
-    if (method == "pipeline-1polish") p.polish_starts = 1;
-    if (method == "pipeline-lambda10") p.cmaes.lambda = 0;  // CMA-ES's own 4 + 3 ln d (the earlier default)
-    if (method == "pipeline-snap") p.bound_snap = 0.1;      // active-bound probe before each polish
-    if (method == "pipeline-prescreen") p.cmaes.prescreen_factor = 6;  // Kriging pre-selection of CMA-ES offspring
-    if (method == "cmaes-ipop") p.ga_fraction = 0.0, p.polish = PolishKind::none, p.polish_fraction = 0.0;
-    return p;
-}
-
-void finish(BenchRun& run, const EvaluationRecorder& recorder) {
-    run.trace = recorder.trace();
-    run.best_x = recorder.best_x();
-    run.best_value = recorder.best_value();
-}
-}  // namespace
-
-BenchRun run_method(const Problem& problem, const std::string& method, std::uint64_t seed, std::size_t budget,
-                    const BenchSettings& settings) {
-    BenchRun run;
-    run.method = method;
-    run.seed = seed;
-    run.budget = budget;
-    require(budget >= 1, "gearopt bench", "budget", budget, "budget >= 1");
-    const bool with_polish = method.ends_with("+polish");
-    const std::size_t polish_budget =
-        with_polish ? static_cast<std::size_t>(std::round(settings.polish_fraction * double(budget))) : 0;
-    const std::size_t main_budget = budget - polish_budget;
-
-    EvaluationRecorder recorder(problem);  // the run clock starts here
-    if (method == "paper-ga" || method == "paper-ga+polish" || method == "surrogate-ga" ||
-        method == "surrogate-ga+polish") {
-        // The very call `gearopt optimize` makes (run.hpp), on this method's share of the budget.
-        OptimizeOptions o;
-        o.ga = settings.ga;
-        o.surrogate = settings.surrogate;
-        o.polish = with_polish;
-        o.polish_options = settings.polish;
-        o.total_budget = budget;  // the polish gets what the GA leaves
-        o.certify = false;        // the benchmark scores the recorder's trace, not a re-evaluation
-        o.seed = seed;
-        o.threads = settings.threads;
-        if (method.starts_with("paper-ga")) {
-            o.strategy = OptimizeStrategy::ga;
-            o.ga.n_iter = ga_iterations(main_budget, o.ga.n_pop, method);
-            run.generations = o.ga.n_iter;
-        } else {
-            o.strategy = OptimizeStrategy::surrogate;
-            o.surrogate.ga.n_iter = surrogate_iterations(main_budget, o.surrogate, method);
-            run.generations = o.surrogate.ga.n_iter;
-        }
-        o.ga.on_generation = o.surrogate.ga.on_generation = nullptr;
-        (void)optimize(recorder, o);
-    } else if (std::find(kPipelineMethods.begin(), kPipelineMethods.end(), method) != kPipelineMethods.end()) {
-        OptimizeOptions o;
-        o.strategy = OptimizeStrategy::pipeline;
-        o.pipeline = pipeline_variant(method, settings, seed, budget);
-        o.certify = false;
-        (void)optimize(recorder, o);
-#ifdef GEAROPT_HAVE_PAGMO
-    } else if (std::find(kPagmoMethods.begin(), kPagmoMethods.end(), method) != kPagmoMethods.end()) {
-        run_pagmo(recorder, method, seed, budget);
-    } else if (method == "pagmo-cmaes+polish") {
-        // The peer with the pipeline's polish (same kind, same share of the budget as the pipeline's).
-        const PipelineOptions p = pipeline_variant("pipeline", settings, seed, budget);
-        const std::size_t reserve = static_cast<std::size_t>(std::round(p.polish_fraction * double(budget)));
-        recorder.keep_points();  // the polish of several distinct designs picks them from the run
-        run_pagmo(recorder, "pagmo-cmaes", seed, budget - reserve);
-        if (recorder.evaluations() < budget) (void)polish_designs(recorder, p, budget - recorder.evaluations());
-#endif
-    } else if (method == "random-search") {
-        Rng rng(seed);
-        const Bounds b = problem.bounds();
-        std::vector<double> x(problem.dimension());
-        for (std::size_t i = 0; i < budget; ++i) {
-            for (std::size_t k = 0; k < x.size(); ++k) x[k] = b.lower[k] + rng.uniform() * (b.upper[k] - b.lower[k]);
-            (void)recorder.evaluate(x);
-        }
-    } else if (method == "nlopt-crs2") {
-        run_nlopt(recorder, nlopt::GN_CRS2_LM, seed, budget);
-    } else if (method == "nlopt-isres") {
-        run_nlopt(recorder, nlopt::GN_ISRES, seed, budget);
-    } else if (method == "nlopt-direct-l") {
-        run_nlopt(recorder, nlopt::GN_DIRECT_L, seed, budget);
-    } else if (method == "nlopt-esch") {
-        run_nlopt(recorder, nlopt::GN_ESCH, seed, budget);
-    } else if (method == "nlopt-mlsl-bobyqa") {
-        run_nlopt(recorder, nlopt::G_MLSL_LDS, seed, budget);
-    } else {
-        std::string known;
-        for (const auto& m : benchmark_methods()) known += (known.empty() ? "" : ", ") + m;
-        throw input_error("gearopt bench", "method", method, "the rule: one of " + known);
-    }
-    finish(run, recorder);
-    return run;
-}
-
 std::vector<double> data_profile(const std::vector<BenchRun>& runs, double tau, double best_known,
                                  std::size_t dimension, const std::vector<double>& kappas) {
     std::vector<double> out;
@@ -485,6 +200,143 @@ std::vector<double> data_profile(const std::vector<BenchRun>& runs, double tau, 
         out.push_back(runs.empty() ? 0.0 : double(solved) / double(runs.size()));
     }
     return out;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The whole benchmark
+
+double measure_eval_seconds(const Problem& problem) {
+    Rng rng(987654321);
+    const Bounds b = problem.bounds();
+    std::vector<double> x(problem.dimension());
+    const auto t0 = std::chrono::steady_clock::now();
+    std::size_t n = 0;
+    double elapsed = 0.0;
+    while (n < 200 && (n < 5 || elapsed < 2.0)) {
+        for (std::size_t k = 0; k < x.size(); ++k) x[k] = b.lower[k] + rng.uniform() * (b.upper[k] - b.lower[k]);
+        (void)problem.evaluate(x);
+        ++n;
+        elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return elapsed / double(n);
+}
+
+void BenchOptions::validate() const {
+    const std::string w = "BenchOptions";
+    require(seeds >= 1, w, "seeds", seeds, "seeds >= 1");
+    require(budget >= 1, w, "budget", budget, "budget >= 1");
+    if (best_known) require(std::isfinite(*best_known) && *best_known > 0.0, w, "best_known", *best_known, "best_known > 0");
+    const std::vector<std::string> all = benchmark_methods();
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+        require(std::find(all.begin(), all.end(), methods[i]) != all.end(), w, "methods", methods[i],
+                "a method of benchmark_methods()");
+        require(std::find(methods.begin(), methods.begin() + static_cast<std::ptrdiff_t>(i), methods[i]) ==
+                    methods.begin() + static_cast<std::ptrdiff_t>(i),
+                w, "methods", methods[i], "each method once");
+    }
+    require(settings.polish_fraction >= 0.0 && settings.polish_fraction < 1.0, w, "settings.polish_fraction",
+            settings.polish_fraction, "0 <= polish_fraction < 1");
+}
+
+namespace {
+// The best exact value over all runs, refined by a long BOBYQA polish from its point.
+BenchBestKnown bench_best_known(const std::vector<BenchMethodSummary>& methods, const Problem& reference,
+                                const BenchOptions& o) {
+    // Methods in name order, the first of equal values wins: the choice does not depend on --methods order.
+    std::vector<const BenchMethodSummary*> by_name;
+    for (const auto& m : methods) by_name.push_back(&m);
+    std::stable_sort(by_name.begin(), by_name.end(), [](auto* a, auto* b) { return a->name < b->name; });
+    const BenchRun* best = nullptr;
+    for (const auto* m : by_name)
+        for (const auto& r : m->runs)
+            if (!r.best_x.empty() && (!best || r.best_value < best->best_value)) best = &r;
+    if (!best) throw NumericalError("no run of any method found a design whose evaluation succeeded");
+    BenchBestKnown bk;
+    bk.over_runs = best->best_value;
+    bk.method = best->method;
+    bk.seed = best->seed;
+    bk.given = o.best_known;
+    PolishOptions refine;
+    refine.algorithm = LocalAlgorithm::bobyqa;
+    refine.max_evaluations = 3000;
+    refine.initial_step = 0.02;
+    refine.xtol_abs = 1e-9;
+    if (o.on_refine) o.on_refine(*best);
+    bk.refined = polish(reference, best->best_x, refine);
+    bk.found = std::min(bk.over_runs, bk.refined.best_value);
+    bk.x = bk.refined.best_value < bk.over_runs ? bk.refined.best_x : best->best_x;
+    bk.value = o.best_known ? std::min(*o.best_known, bk.found) : bk.found;
+    require(bk.value > 0.0, "gearopt bench", "best_known", bk.value, "the rule: a positive objective (relative errors)");
+    return bk;
+}
+
+// Errors at the budgets and wall times, evaluations / seconds to the targets, data profiles, medians.
+void bench_method_statistics(BenchMethodSummary& m, double best_known, std::size_t dimension, const BenchOptions& o) {
+    for (std::size_t n : o.report_evaluations) m.at_evaluations.push_back({n, error_at_evaluations(m.runs, n, best_known)});
+    for (double t : o.report_seconds)
+        m.at_seconds.push_back({t, error_at_seconds(m.runs, t, best_known), error_at_seconds(m.runs, t, best_known, true)});
+    for (double t : o.report_targets) m.targets.push_back({t, target_stats(m.runs, t, best_known)});
+    const std::vector<double> kappas{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+    for (double tau : {1e-1, 1e-2, 1e-3}) m.data_profiles.push_back({tau, kappas, data_profile(m.runs, tau, best_known, dimension, kappas)});
+    std::vector<double> finals, secs;
+    for (const auto& r : m.runs) {
+        finals.push_back(r.best_value);
+        secs.push_back(r.trace.empty() ? 0.0 : r.trace.back().seconds);
+    }
+    std::sort(finals.begin(), finals.end());
+    std::sort(secs.begin(), secs.end());
+    m.median_final_value = finals[finals.size() / 2];
+    m.median_run_seconds = secs[secs.size() / 2];
+}
+
+const BenchMethodSummary* find_summary(const std::vector<BenchMethodSummary>& methods, const std::string& name) {
+    for (const auto& m : methods)
+        if (m.name == name) return &m;
+    return nullptr;
+}
+
+// Break-even of surrogate-ga against paper-ga, and its prediction checked against the measured times.
+void bench_break_even(BenchSummary& s) {
+    const BenchMethodSummary* sg = find_summary(s.methods, "surrogate-ga");
+    const BenchMethodSummary* ga = find_summary(s.methods, "paper-ga");
+    if (!sg || !ga) return;
+    const double best_known = s.best_known.value;
+    s.break_even = break_even(sg->runs, ga->runs, best_known, s.eval_seconds);
+    const BreakEven& be = *s.break_even;
+    BreakEvenCheck c;
+    const TargetStats ts = target_stats(sg->runs, be.target, best_known), tg = target_stats(ga->runs, be.target, best_known);
+    c.surrogate_seconds = ts.median_seconds;
+    c.ga_seconds = tg.median_seconds;
+    if (be.eval_ms) c.predicted_faster = 1e3 * s.eval_seconds > *be.eval_ms ? "surrogate-ga" : "paper-ga";
+    else if (be.surrogate_evaluations && be.ga_evaluations) c.predicted_faster = "paper-ga";
+    if (ts.median_seconds && tg.median_seconds)
+        c.observed_faster = *ts.median_seconds < *tg.median_seconds ? "surrogate-ga" : "paper-ga";
+    s.break_even_check = c;
+}
+}  // namespace
+
+BenchSummary run_benchmark(const Problem& problem, const Problem& reference, const BenchOptions& options) {
+    options.validate();
+    BenchSummary s;
+    s.first_seed = options.first_seed;
+    s.seeds = options.seeds;
+    s.budget = options.budget;
+    s.skipped = skipped_methods();
+    s.eval_seconds = measure_eval_seconds(problem);
+    if (options.on_start) options.on_start(s.eval_seconds);
+    for (const std::string& m : options.methods.empty() ? benchmark_methods() : options.methods) {
+        BenchMethodSummary ms;
+        ms.name = m;
+        for (std::uint64_t seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
+            ms.runs.push_back(run_method(problem, m, seed, options.budget, options.settings));
+            if (options.on_run) options.on_run(ms.runs.back());
+        }
+        s.methods.push_back(std::move(ms));
+    }
+    s.best_known = bench_best_known(s.methods, reference, options);
+    for (auto& m : s.methods) bench_method_statistics(m, s.best_known.value, problem.dimension(), options);
+    bench_break_even(s);
+    return s;
 }
 
 }  // namespace gearopt::opt

@@ -15,15 +15,15 @@ namespace {
 constexpr std::size_t kMinRestartBudget = 50;  // below this, leftover budget is not worth a CMA-ES run
 
 // The GA phase fits the budget only if it can evaluate an initial population and one generation.
-bool ga_phase(const PipelineOptions& o, std::size_t ga_budget, SurrogateGaOptions& s) {
-    s = o.surrogate;
+// `g` and `s` receive the caller's GA and prescreening settings, sized to the budget.
+bool ga_phase(const PipelineOptions& o, std::size_t ga_budget, GaOptions& g, SurrogateGaOptions& s) {
     const std::size_t k = s.exact_per_generation;
-    if (ga_budget < s.ga.n_pop + k) return false;
-    s.initial_design_size = std::max(s.ga.n_pop, std::min(s.initial_design_size, ga_budget - k));
-    s.ga.n_iter = (ga_budget - s.initial_design_size) / k;
-    s.ga.seed = o.seed;
-    s.ga.threads = o.threads;
-    return s.ga.n_iter >= 1;
+    if (ga_budget < g.n_pop + k) return false;
+    s.initial_design_size = std::max(g.n_pop, std::min(s.initial_design_size, ga_budget - k));
+    g.n_iter = (ga_budget - s.initial_design_size) / k;
+    g.seed = o.seed;
+    g.threads = o.threads;
+    return g.n_iter >= 1;
 }
 
 bool near_any(const std::vector<double>& x, const std::vector<std::vector<double>>& set, const Bounds& b, double separation) {
@@ -159,12 +159,14 @@ std::vector<std::vector<double>> distinct_best(const std::vector<std::vector<dou
     return chosen;
 }
 
-PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options) {
+PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options, const GaOptions& ga,
+                            const SurrogateGaOptions& surrogate) {
     EvaluationRecorder recorder(problem);
-    return run_pipeline(recorder, options);
+    return run_pipeline(recorder, options, ga, surrogate);
 }
 
-PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
+PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, const GaOptions& ga,
+                            const SurrogateGaOptions& surrogate) {
     const Problem& problem = rec.problem();
     validate_problem(problem);
     o.validate(problem.dimension());
@@ -176,10 +178,11 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o) {
     const std::size_t first_point = rec.points().size();
 
     // 1. Surrogate GA screening.
-    SurrogateGaOptions s;
+    GaOptions g = ga;
+    SurrogateGaOptions s = surrogate;
     const double ga_fraction = o.ga_fraction >= 0.0 ? o.ga_fraction : problem.has_curve() ? 0.0 : 0.25;
-    if (ga_fraction > 0.0 && ga_phase(o, static_cast<std::size_t>(std::round(ga_fraction * double(o.budget))), s))
-        res.ga = run_surrogate_ga(rec, s);
+    if (ga_fraction > 0.0 && ga_phase(o, static_cast<std::size_t>(std::round(ga_fraction * double(o.budget))), g, s))
+        res.ga = run_surrogate_ga(rec, g, s);
     res.ga_evaluations = used();
     res.ga_best = rec.best_value();
 

@@ -30,9 +30,8 @@ namespace {
 // The options as the strategies see them: the shared seed, threads and callback written in.
 OptimizeOptions resolved(const OptimizeOptions& in) {
     OptimizeOptions o = in;
-    if (o.seed) o.ga.seed = o.surrogate.ga.seed = o.pipeline.seed = *o.seed;
-    if (o.threads) o.ga.threads = o.surrogate.ga.threads = o.pipeline.threads = *o.threads;
-    if (o.on_generation) o.ga.on_generation = o.surrogate.ga.on_generation = o.pipeline.surrogate.ga.on_generation = o.on_generation;
+    if (o.seed) o.ga.seed = o.pipeline.seed = *o.seed;
+    if (o.threads) o.ga.threads = o.pipeline.threads = *o.threads;
     return o;
 }
 
@@ -44,7 +43,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 void run_ga_strategy(EvaluationRecorder& recorder, const OptimizeOptions& o, OptimizeSummary& s) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t before = recorder.evaluations();
-    s.ga = o.strategy == OptimizeStrategy::ga ? run_ga(recorder, o.ga) : run_surrogate_ga(recorder, o.surrogate);
+    s.ga = o.strategy == OptimizeStrategy::ga ? run_ga(recorder, o.ga) : run_surrogate_ga(recorder, o.ga, o.surrogate);
     s.global_evaluations = recorder.evaluations() - before;
     s.global_seconds = seconds_since(t0);
     if (s.ga.status != RunStatus::completed || s.ga.best_x.empty()) {
@@ -72,7 +71,7 @@ void run_ga_strategy(EvaluationRecorder& recorder, const OptimizeOptions& o, Opt
 
 void run_pipeline_strategy(EvaluationRecorder& recorder, const OptimizeOptions& o, OptimizeSummary& s) {
     const auto t0 = std::chrono::steady_clock::now();
-    s.pipeline = run_pipeline(recorder, o.pipeline);
+    s.pipeline = run_pipeline(recorder, o.pipeline, o.ga, o.surrogate);
     s.global_seconds = seconds_since(t0);  // all three phases: the pipeline does not time them apart
     const PipelineResult& pr = *s.pipeline;
     s.ga = pr.ga;
@@ -96,7 +95,7 @@ void OptimizeOptions::validate(std::size_t dimension) const {
     const OptimizeOptions o = resolved(*this);
     switch (o.strategy) {
         case OptimizeStrategy::ga: o.ga.validate(dimension); break;
-        case OptimizeStrategy::surrogate: o.surrogate.validate(dimension); break;
+        case OptimizeStrategy::surrogate: o.surrogate.validate(dimension, o.ga); break;
         case OptimizeStrategy::pipeline: o.pipeline.validate(dimension); break;
     }
     if (o.strategy != OptimizeStrategy::pipeline && o.polish && !o.total_budget) o.polish_options.validate();

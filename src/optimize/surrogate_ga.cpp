@@ -31,7 +31,7 @@ std::vector<double> average_ranks(std::span<const double> v) {
 
 std::string to_string(Infill infill) { return infill == Infill::mean ? "mean" : "lower_confidence_bound"; }
 
-void SurrogateGaOptions::validate(std::size_t dimension) const {
+void SurrogateGaOptions::validate(std::size_t dimension, const GaOptions& ga) const {
     ga.validate(dimension);
     kriging.validate();
     const std::string w = "SurrogateGaOptions";
@@ -60,9 +60,9 @@ std::optional<double> spearman_correlation(std::span<const double> a, std::span<
     return sab / std::sqrt(saa * sbb);
 }
 
-GaResult run_surrogate_ga(const Problem& problem, const SurrogateGaOptions& options) {
+GaResult run_surrogate_ga(const Problem& problem, const GaOptions& ga, const SurrogateGaOptions& options) {
     EvaluationRecorder recorder(problem);
-    return run_surrogate_ga(recorder, options);
+    return run_surrogate_ga(recorder, ga, options);
 }
 
 namespace {
@@ -100,12 +100,12 @@ bool surrogate_fit_model(KrigingModel& model, const SurrogateTrainingData& train
 
 // Step 2: novel, distinct candidates bred by the GA operators from the (exact) population.
 std::vector<Genome> surrogate_breed_pool(const std::vector<Genome>& pop, const std::vector<Evaluation>& evals,
-                                         const SurrogateGaOptions& options, const detail::GenomeEvaluator& evaluator,
-                                         Rng& rng) {
+                                         const GaOptions& ga, const SurrogateGaOptions& options,
+                                         const detail::GenomeEvaluator& evaluator, Rng& rng) {
     std::vector<Genome> pool;
     std::set<Genome, detail::GenomeLess> in_pool;
     for (int round = 0; round < 50 && pool.size() < options.pool_size; ++round)
-        for (Genome& g : breed(pop, evals, options.ga, rng)) {
+        for (Genome& g : breed(pop, evals, ga, rng)) {
             if (pool.size() == options.pool_size) break;
             if (evaluator.known(g) || in_pool.count(g)) continue;
             in_pool.insert(g);
@@ -168,17 +168,17 @@ void surrogate_replace(std::vector<Genome>& pop, std::vector<Evaluation>& evals,
 }
 }  // namespace
 
-GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions& options) {
+GaResult run_surrogate_ga(EvaluationRecorder& recorder, const GaOptions& ga, const SurrogateGaOptions& options) {
     const Problem& problem = recorder.problem();
     validate_problem(problem);
     const std::size_t d = problem.dimension();
-    options.validate(d);
+    options.validate(d, ga);
     const Bounds bounds = problem.bounds();
-    const BinaryEncoding encoding = BinaryEncoding::from_options(bounds, options.ga);
+    const BinaryEncoding encoding = BinaryEncoding::from_options(bounds, ga);
     const std::size_t eval0 = recorder.evaluations(), fail0 = recorder.failures();
-    const std::size_t n_pop = options.ga.n_pop;
-    Rng rng(options.ga.seed);
-    detail::GenomeEvaluator evaluator(encoding, recorder, true, options.ga.threads);
+    const std::size_t n_pop = ga.n_pop;
+    Rng rng(ga.seed);
+    detail::GenomeEvaluator evaluator(encoding, recorder, true, ga.threads);
     detail::PerformanceTracker tracker;
     SurrogateTrainingData train;
     const bool log_transform = options.kriging.log_transform;
@@ -200,15 +200,15 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions
     }
     tracker.add(evals);
     result.history.push_back(detail::make_record(0, evals, tracker, recorder, eval0, fail0));
-    if (options.ga.on_generation) options.ga.on_generation(result.history.back());
+    if (ga.on_generation) ga.on_generation(result.history.back());
 
     KrigingModel model(bounds, options.kriging);
-    for (std::size_t gen = 1; gen <= options.ga.n_iter; ++gen) {
+    for (std::size_t gen = 1; gen <= ga.n_iter; ++gen) {
         SurrogateDiagnostics diag;
         // Length scales every refit_period generations.
         diag.hyperparameters_refit = (gen - 1) % options.refit_period == 0;
         const bool model_ok = surrogate_fit_model(model, train, d, diag);
-        const std::vector<Genome> pool = surrogate_breed_pool(pop, evals, options, evaluator, rng);
+        const std::vector<Genome> pool = surrogate_breed_pool(pop, evals, ga, options, evaluator, rng);
         diag.novel_candidates = pool.size();
         std::vector<Genome> chosen;
         std::vector<double> chosen_pred;
@@ -221,7 +221,7 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions
         GenerationRecord rec = detail::make_record(gen, evals, tracker, recorder, eval0, fail0);
         rec.surrogate = diag;
         result.history.push_back(std::move(rec));
-        if (options.ga.on_generation) options.ga.on_generation(result.history.back());
+        if (ga.on_generation) ga.on_generation(result.history.back());
     }
     detail::finish_result(result, recorder, eval0, fail0, evaluator.cache_hits());
     const std::size_t b = detail::best_index(evals);

@@ -60,22 +60,30 @@ TEST_CASE("GaOptions::validate explains the violated rule", "[input]") {
 
 TEST_CASE("SurrogateGaOptions, KrigingOptions and PolishOptions validate", "[input]") {
     SurrogateGaOptions s;
-    REQUIRE_NOTHROW(s.validate(8));
+    REQUIRE_NOTHROW(s.validate(8, GaOptions{}));
     s.exact_per_generation = 50;
-    CHECK_THROWS_WITH(s.validate(8), "SurrogateGaOptions: exact_per_generation = 50 violates "
+    CHECK_THROWS_WITH(s.validate(8, GaOptions{}), "SurrogateGaOptions: exact_per_generation = 50 violates "
                                      "1 <= exact_per_generation <= n_pop - 1 (49)");
     s = SurrogateGaOptions{};
     s.pool_size = 5;
-    CHECK_THROWS_WITH(s.validate(8), "SurrogateGaOptions: pool_size = 5 violates pool_size >= exact_per_generation");
+    CHECK_THROWS_WITH(s.validate(8, GaOptions{}), "SurrogateGaOptions: pool_size = 5 violates pool_size >= exact_per_generation");
     s = SurrogateGaOptions{};
     s.initial_design_size = 10;
-    CHECK_THROWS_WITH(s.validate(8), "SurrogateGaOptions: initial_design_size = 10 violates initial_design_size >= n_pop (50)");
+    CHECK_THROWS_WITH(s.validate(8, GaOptions{}), "SurrogateGaOptions: initial_design_size = 10 violates initial_design_size >= n_pop (50)");
     s = SurrogateGaOptions{};
     s.refit_period = 0;
-    CHECK_THROWS_WITH(s.validate(8), "SurrogateGaOptions: refit_period = 0 violates refit_period >= 1");
+    CHECK_THROWS_WITH(s.validate(8, GaOptions{}), "SurrogateGaOptions: refit_period = 0 violates refit_period >= 1");
     s = SurrogateGaOptions{};
-    s.ga.c_mult = 0.5;  // nested options are validated too
-    CHECK_THROWS_WITH(s.validate(8), "GaOptions: c_mult = 0.5 violates c_mult > 1");
+    GaOptions g;
+    g.c_mult = 0.5;  // the GA's options are validated too
+    CHECK_THROWS_WITH(s.validate(8, g), "GaOptions: c_mult = 0.5 violates c_mult > 1");
+    g = GaOptions{};
+    g.n_pop = 20;  // the rules tied to the population read the GA passed in
+    s.initial_design_size = 30;
+    CHECK_NOTHROW(s.validate(8, g));
+    s.exact_per_generation = 20;
+    CHECK_THROWS_WITH(s.validate(8, g), "SurrogateGaOptions: exact_per_generation = 20 violates "
+                                        "1 <= exact_per_generation <= n_pop - 1 (19)");
 
     KrigingOptions k;
     REQUIRE_NOTHROW(k.validate());

@@ -27,7 +27,7 @@ TEST_CASE("minimax polish improves the surrogate GA champion of case D by >= 0.0
     opt::MinimaxPolishOptions m = defaults.minimax;
     m.max_evaluations = static_cast<std::size_t>(defaults.polish_fraction * double(defaults.budget));
     const opt::PolishResult r = opt::minimax_polish(problem, champion, m);
-    opt::PolishOptions b = s.polish_options;
+    opt::PolishOptions b = s.optimize.polish_options;
     b.max_evaluations = m.max_evaluations;
     const opt::PolishResult rb = opt::polish(problem, champion, b);
     INFO("start " << start << " um; minimax " << r.best_value << " um in " << r.evaluations << " evaluations ("

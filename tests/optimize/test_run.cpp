@@ -31,7 +31,6 @@ OptimizeOptions run_api_small_ga(OptimizeStrategy strategy) {
     o.strategy = strategy;
     o.ga.n_pop = 20;
     o.ga.n_iter = 10;
-    o.surrogate.ga = o.ga;
     o.polish_options.max_evaluations = 60;
     o.seed = 7;
     o.threads = 1;

@@ -14,9 +14,13 @@ namespace {
 // 100-point initial design, 100 generations x 10 exact evaluations: 1100 exact evaluations. The targets
 // below were measured with the predicted-mean infill, which these smooth analytic functions favour
 // (pure exploitation); the library default, the lower confidence bound, is chosen for the gear problem.
-SurrogateGaOptions sga_options(BinaryCode code, std::uint64_t seed) {
-    SurrogateGaOptions o;
-    o.infill = Infill::mean;
+struct SgaSetup {
+    GaOptions ga;           // the GA
+    SurrogateGaOptions sg;  // its prescreening
+};
+SgaSetup sga_options(BinaryCode code, std::uint64_t seed) {
+    SgaSetup o;
+    o.sg.infill = Infill::mean;
     o.ga.seed = seed;
     o.ga.bits_per_variable = {16};
     o.ga.threads = 1;
@@ -29,7 +33,8 @@ SurrogateGaOptions sga_options(BinaryCode code, std::uint64_t seed) {
 }
 
 double run_and_check(const AnalyticProblem& p, BinaryCode code, std::uint64_t seed, double target) {
-    const GaResult r = run_surrogate_ga(p, sga_options(code, seed));
+    const SgaSetup o = sga_options(code, seed);
+    const GaResult r = run_surrogate_ga(p, o.ga, o.sg);
     REQUIRE(r.status == RunStatus::completed);
     CHECK(r.evaluations <= 1100);
     const double gap = r.best_value - p.minimum_value();
@@ -76,10 +81,10 @@ TEST_CASE("surrogate GA on Rosenbrock-8 and Rastrigin-8, five seeds, against the
 
 TEST_CASE("surrogate GA reports only exact values and records its surrogate error", "[exact]") {
     const Rosenbrock p(4);
-    SurrogateGaOptions o = sga_options(BinaryCode::gray, 3);
+    SgaSetup o = sga_options(BinaryCode::gray, 3);
     o.ga.n_iter = 25;
-    o.infill = Infill::lower_confidence_bound;
-    const GaResult r = run_surrogate_ga(p, o);
+    o.sg.infill = Infill::lower_confidence_bound;
+    const GaResult r = run_surrogate_ga(p, o.ga, o.sg);
     std::multiset<double> exact;
     for (const auto& t : r.trace) exact.insert(t.value);
     for (const auto& h : r.history) {
@@ -90,7 +95,7 @@ TEST_CASE("surrogate GA reports only exact values and records its surrogate erro
         CHECK(h.surrogate->compared == 10);
         CHECK(std::isfinite(h.surrogate->rmse));
         CHECK(h.surrogate->training_points >= 100);
-        CHECK(h.surrogate->hyperparameters_refit == ((h.generation - 1) % o.refit_period == 0));
+        CHECK(h.surrogate->hyperparameters_refit == ((h.generation - 1) % o.sg.refit_period == 0));
     }
     CHECK(*p.evaluate(r.best_x) == r.best_value);
     CHECK(r.best_value == r.trace.back().best_so_far);
@@ -110,12 +115,12 @@ TEST_CASE("surrogate GA reports only exact values and records its surrogate erro
 
 TEST_CASE("surrogate GA run is identical with 1 and 2 threads", "[determinism]") {
     const Rastrigin p(3);
-    SurrogateGaOptions o = sga_options(BinaryCode::standard, 5);
+    SgaSetup o = sga_options(BinaryCode::standard, 5);
     o.ga.n_iter = 15;
-    o.initial_design_size = 60;
-    const GaResult a = run_surrogate_ga(p, o);
+    o.sg.initial_design_size = 60;
+    const GaResult a = run_surrogate_ga(p, o.ga, o.sg);
     o.ga.threads = 2;
-    const GaResult b = run_surrogate_ga(p, o);
+    const GaResult b = run_surrogate_ga(p, o.ga, o.sg);
     REQUIRE(a.trace.size() == b.trace.size());
     for (std::size_t i = 0; i < a.trace.size(); ++i) REQUIRE(a.trace[i].value == b.trace[i].value);
     for (std::size_t g = 1; g < a.history.size(); ++g) CHECK(a.history[g].surrogate->rmse == b.history[g].surrogate->rmse);
@@ -132,9 +137,9 @@ TEST_CASE("surrogate GA counts failures and keeps them out of the result", "[exa
             return (x[0] - 0.5) * (x[0] - 0.5) + (x[1] - 0.5) * (x[1] - 0.5);
         }
     };
-    SurrogateGaOptions o = sga_options(BinaryCode::standard, 2);
+    SgaSetup o = sga_options(BinaryCode::standard, 2);
     o.ga.n_iter = 10;
-    const GaResult r = run_surrogate_ga(HalfFails{}, o);
+    const GaResult r = run_surrogate_ga(HalfFails{}, o.ga, o.sg);
     std::size_t failed = 0;
     for (const auto& t : r.trace) failed += !t.ok;
     CHECK(r.failures == failed);

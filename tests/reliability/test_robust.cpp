@@ -55,10 +55,9 @@ TEST_CASE("robust objective = mean + k std of the Monte Carlo study on the same 
 TEST_CASE("case D: the robust optimum has a lower Monte Carlo mean p-p than the nominal optimum", "[reliability][robust][slow]") {
     const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
     const auto p = case_d_problem(c, 1.0);
-    io::OptimizeSettings os = io::read_optimize_settings(c.config);
-    os.surrogate.ga = os.ga;
+    const opt::OptimizeOptions os = io::read_optimize_settings(c.config).optimize;
     auto optimise = [&](const opt::Problem& problem) {
-        const opt::GaResult ga = opt::run_surrogate_ga(problem, os.surrogate);
+        const opt::GaResult ga = opt::run_surrogate_ga(problem, os.ga, os.surrogate);
         REQUIRE(!ga.best_x.empty());
         const opt::PolishResult pol = opt::polish(problem, ga.best_x, os.polish_options);
         return pol.best_value < ga.best_value ? pol.best_x : ga.best_x;

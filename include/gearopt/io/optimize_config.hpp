@@ -6,9 +6,7 @@
 #include <gearopt/optimize/binary_ga.hpp>
 #include <gearopt/optimize/gear_problem.hpp>
 #include <gearopt/optimize/load_range_problem.hpp>
-#include <gearopt/optimize/pipeline.hpp>
-#include <gearopt/optimize/polish.hpp>
-#include <gearopt/optimize/surrogate_ga.hpp>
+#include <gearopt/optimize/run.hpp>
 #include <gearopt/reliability/robust.hpp>
 
 #include <optional>
@@ -17,23 +15,18 @@
 
 namespace gearopt::io {
 
-/// ga: the paper's GA; surrogate: the Kriging-prescreened GA; pipeline: surrogate GA screening, CMA-ES
-/// multi-start and the structure-aware polish (opt::run_pipeline), the default.
-enum class Strategy { ga, surrogate, pipeline };
-std::string to_string(Strategy s);
-
+/// The case's optimisation settings. `optimize` is the one opt::OptimizeOptions every front end starts
+/// from (gearopt optimize overrides strategy, polish, seed and threads from its command line; gearopt bench
+/// runs each method from it): one GaOptions for every GA, one SurrogateGaOptions for every prescreening.
+/// [optimizer] strategy: ga (the paper's GA), surrogate (the Kriging-prescreened GA) or pipeline (surrogate
+/// GA screening, CMA-ES multi-start and the structure-aware polish, opt::run_pipeline; the default).
 struct OptimizeSettings {
-    Strategy strategy = Strategy::pipeline;    ///< default for a config without [optimizer]
-    bool polish = true;
+    /// [optimizer] polish = false also sets optimize.pipeline.polish to none; the pipeline's BOBYQA polish
+    /// (optimize.pipeline.bobyqa) is [polish] (copied when read), its seed and threads the GA's.
+    opt::OptimizeOptions optimize;
     opt::GearObjective objective = opt::GearObjective::peak_to_peak;
     ReliefShape shape = ReliefShape::linear;
     double max_magnitude_um = 40.0;
-    opt::GaOptions ga;                          ///< the paper's GA (also the surrogate GA's operators)
-    opt::SurrogateGaOptions surrogate;          ///< its .ga is copied from `ga` when read
-    opt::PolishOptions polish_options;
-    /// [pipeline]; its surrogate GA is `surrogate`, its BOBYQA polish `polish_options` (copied when read);
-    /// [optimizer] polish = false sets its polish to none.
-    opt::PipelineOptions pipeline;
     /// [robust]: optimise mean + k·std of the peak-to-peak under the tolerance model (common random
     /// numbers, M samples per design) instead of the nominal objective.
     std::optional<reliability::RobustSettings> robust;

@@ -17,16 +17,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "gearopt/optimize/binary_ga.hpp"
-#include "gearopt/optimize/pipeline.hpp"
-#include "gearopt/optimize/polish.hpp"
 #include "gearopt/optimize/problem.hpp"
-#include "gearopt/optimize/surrogate_ga.hpp"
+#include "gearopt/optimize/run.hpp"
 
 namespace gearopt::opt {
 
@@ -122,24 +120,117 @@ struct BreakEven {
 
 // ---- the methods ----
 
-/// Method names in their canonical order (pagmo-* only when built with pagmo2).
+/// One entry of the method registry (src/optimize/bench_methods.cpp), in canonical order.
+struct BenchMethodInfo {
+    std::string name;
+    std::string description;  ///< one line (gearopt bench --help)
+    std::string unavailable;  ///< empty if built here, else why not (e.g. pagmo-* without pagmo2)
+};
+[[nodiscard]] std::vector<BenchMethodInfo> benchmark_method_info();
+/// Names of the methods built here, in canonical order.
 [[nodiscard]] std::vector<std::string> benchmark_methods();
-/// Methods that exist in the issue but are not built here, each with the reason.
+/// Methods of the registry that are not built here, each with the reason.
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> skipped_methods();
 
 struct BenchSettings {
-    GaOptions ga;                  ///< the paper's GA (case D); n_iter and seed are set per run
-    SurrogateGaOptions surrogate;  ///< n_iter and seed set per run
-    PolishOptions polish;          ///< +polish variants; max_evaluations set per run
-    double polish_fraction = 0.2;  ///< share of the budget given to the polish in "+polish" methods
-    PipelineOptions pipeline;      ///< "pipeline*" methods (budget, seed, threads set per run); its polish
-                                   ///< kind and options are also the polish of "pagmo-cmaes+polish"
-    unsigned threads = 1;          ///< evaluation threads of the GA populations
+    /// The case's options (io::OptimizeSettings::optimize): every GA and pipeline method runs
+    /// opt::optimize on them, exactly as `gearopt optimize` does; strategy, polish, n_iter, seed, threads
+    /// and budgets are set per run. Its pipeline's polish kind and options are also the polish of
+    /// "pagmo-cmaes+polish".
+    OptimizeOptions optimize;
+    double polish_fraction = 0.2;  ///< share of the budget given to the polish in the GA "+polish" methods
+    unsigned threads = 1;          ///< evaluation threads of the GA populations and the pipeline
 };
 
 /// Runs `method` with `seed` on `problem` for at most `budget` exact evaluations. Deterministic per
 /// seed (wall times aside). Throws InputError for an unknown method or a budget too small for it.
 [[nodiscard]] BenchRun run_method(const Problem& problem, const std::string& method, std::uint64_t seed,
                                   std::size_t budget, const BenchSettings& settings);
+
+// ---- the whole benchmark (gearopt bench): one call, one summary ----
+
+/// Mean wall time of one exact evaluation at random points (at most 200 evaluations or about 2 s).
+[[nodiscard]] double measure_eval_seconds(const Problem& problem);
+
+struct BenchOptions {
+    std::vector<std::string> methods;  ///< registry names (benchmark_methods()); empty = all built here
+    std::uint64_t first_seed = 1;      ///< seeds first_seed .. first_seed + seeds - 1 per method
+    std::size_t seeds = 15;
+    std::size_t budget = 5000;         ///< exact evaluations per run
+    /// Reference of the relative errors (makes tables of separate runs comparable); a lower value found
+    /// here replaces it. Default: the best of this run, refined by a long BOBYQA polish from its point.
+    std::optional<double> best_known;
+    BenchSettings settings;
+    std::vector<std::size_t> report_evaluations = {100, 250, 500, 1000, 2500, 5000};  ///< error tables
+    std::vector<double> report_seconds = {0.1, 0.3, 1.0, 3.0, 10.0};
+    std::vector<double> report_targets = {0.01, 0.05};  ///< evaluations / seconds to these relative errors
+    std::function<void(double eval_seconds)> on_start;  ///< progress: after measuring one evaluation
+    std::function<void(const BenchRun&)> on_run;        ///< progress: after every run
+    std::function<void(const BenchRun& best)> on_refine;  ///< progress: before the best-known refinement
+
+    void validate() const;  ///< InputError "BenchOptions: KEY = VALUE violates RULE"
+};
+
+struct BenchErrorAtEvaluations {
+    std::size_t evaluations = 0;
+    std::optional<Quartiles> error;
+};
+struct BenchErrorAtSeconds {
+    double seconds = 0.0;
+    std::optional<Quartiles> error;                ///< runs that ended earlier have no value
+    std::optional<Quartiles> error_final_carried;  ///< their final value carried
+};
+struct BenchTarget {
+    double target = 0.0;
+    TargetStats stats;
+};
+struct DataProfile {
+    double tau = 0.0;
+    std::vector<double> kappas, fraction;
+};
+
+struct BenchMethodSummary {
+    std::string name;
+    std::vector<BenchRun> runs;  ///< one per seed, in seed order
+    std::vector<BenchErrorAtEvaluations> at_evaluations;
+    std::vector<BenchErrorAtSeconds> at_seconds;
+    std::vector<BenchTarget> targets;
+    std::vector<DataProfile> data_profiles;  ///< Moré–Wild, tau 1e-1, 1e-2, 1e-3 (seeds as the problem set)
+    double median_final_value = 0.0;         ///< upper median of the runs' best values
+    double median_run_seconds = 0.0;
+};
+
+struct BenchBestKnown {
+    double value = 0.0;       ///< the reference of the relative errors
+    double over_runs = 0.0;   ///< the best exact value over all runs
+    double found = 0.0;       ///< the best found here (runs and refinement)
+    std::string method;       ///< the run that found over_runs
+    std::uint64_t seed = 0;
+    PolishResult refined;     ///< the BOBYQA refinement from that run's best point
+    std::vector<double> x;    ///< the point of `found`
+    std::optional<double> given;  ///< BenchOptions::best_known
+};
+
+/// The break-even prediction checked at this run's evaluation cost.
+struct BreakEvenCheck {
+    std::optional<double> surrogate_seconds, ga_seconds;  ///< median seconds to the break-even target
+    std::string predicted_faster = "undefined", observed_faster = "undefined";
+};
+
+struct BenchSummary {
+    double eval_seconds = 0.0;  ///< measured cost of one exact evaluation
+    std::uint64_t first_seed = 1;
+    std::size_t seeds = 0, budget = 0;
+    BenchBestKnown best_known;
+    std::vector<BenchMethodSummary> methods;  ///< in the order asked
+    std::optional<BreakEven> break_even;      ///< if both surrogate-ga and paper-ga ran
+    std::optional<BreakEvenCheck> break_even_check;
+    std::vector<std::pair<std::string, std::string>> skipped;  ///< skipped_methods()
+};
+
+/// Every method x seed on `problem`, then the statistics above. The best-known refinement runs on
+/// `reference` (the same objective without a simulated extra cost: its value does not depend on it).
+/// Throws InputError for bad options or an unknown method, NumericalError if no run found a design.
+[[nodiscard]] BenchSummary run_benchmark(const Problem& problem, const Problem& reference, const BenchOptions& options);
 
 }  // namespace gearopt::opt

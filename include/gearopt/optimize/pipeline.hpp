@@ -45,7 +45,6 @@ struct PipelineOptions {
                                        ///< distinct ones (start_separation apart), each to convergence
     double bound_snap = 0.0;           ///< before each polish, coordinates within this scaled distance of a
                                        ///< bound are tried on it (greedy, <= d exact evaluations); 0 = off
-    SurrogateGaOptions surrogate;      ///< n_iter set from the budget; seed and threads from here
     /// max_evaluations, starts, seed and threads set here. The pipeline's CMA-ES population is 20 (not
     /// CMA-ES's 4 + 3 ln d = 10): better on case D at 1000 evaluations, seeds 1-15 and 101-115 (README).
     CmaesOptions cmaes = pipeline_cmaes_defaults();
@@ -70,8 +69,15 @@ struct PipelineResult {
     GaResult ga;                              ///< the surrogate GA's run (empty history if skipped)
 };
 
-[[nodiscard]] PipelineResult run_pipeline(EvaluationRecorder& recorder, const PipelineOptions& options);
-[[nodiscard]] PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options);
+/// `ga` and `surrogate` are the screening GA's settings (the same structs the paper's GA and the surrogate
+/// GA take, so a config holds each once); its n_iter and initial design are sized from the budget, its
+/// seed and threads are options.seed / options.threads.
+[[nodiscard]] PipelineResult run_pipeline(EvaluationRecorder& recorder, const PipelineOptions& options,
+                                          const GaOptions& ga = GaOptions{},
+                                          const SurrogateGaOptions& surrogate = SurrogateGaOptions{});
+[[nodiscard]] PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options,
+                                          const GaOptions& ga = GaOptions{},
+                                          const SurrogateGaOptions& surrogate = SurrogateGaOptions{});
 
 /// Phase 3 alone: polishes the recorder's best point with options.polish (automatic: minimax if the
 /// problem has a curve, else BOBYQA), then, if options.polish_starts > 1, the next best distinct designs

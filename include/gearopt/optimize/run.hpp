@@ -25,18 +25,19 @@ namespace gearopt::opt {
 enum class OptimizeStrategy { ga, surrogate, pipeline };
 [[nodiscard]] std::string to_string(OptimizeStrategy strategy);  ///< "ga", "surrogate", "pipeline"
 
+// Each concept once: `ga` is the one GA (the paper's GA of strategy ga, the GA operators of strategy
+// surrogate and of the pipeline's screening phase; its on_generation reports every GA's progress),
+// `surrogate` the one Kriging prescreening (strategy surrogate and the pipeline's screening GA).
 struct OptimizeOptions {
     OptimizeStrategy strategy = OptimizeStrategy::pipeline;
     bool polish = true;                ///< ga / surrogate only (the pipeline's polish is pipeline.polish)
-    GaOptions ga;                      ///< strategy ga
-    SurrogateGaOptions surrogate;      ///< strategy surrogate (its own .ga is the one used)
+    GaOptions ga;                      ///< every GA (n_iter: strategies ga / surrogate; the pipeline sizes its own)
+    SurrogateGaOptions surrogate;      ///< strategy surrogate and the pipeline's screening GA
     PolishOptions polish_options;      ///< ga / surrogate polish
-    PipelineOptions pipeline;          ///< strategy pipeline
-    /// If set, written into ga, surrogate.ga and pipeline (and pipeline.surrogate.ga for the callback):
-    /// one place to set what every strategy shares.
+    PipelineOptions pipeline;          ///< strategy pipeline (its phases; the GA settings are the two above)
+    /// If set, written into ga and pipeline: one place to set what every strategy shares.
     std::optional<std::uint64_t> seed;
     std::optional<unsigned> threads;
-    std::function<void(const GenerationRecord&)> on_generation;  ///< if set, every GA reports to it
     std::function<void()> on_polish_start;                       ///< ga / surrogate: before the polish
     /// ga / surrogate polish: if set, the polish may use only what is left of this many exact evaluations
     /// (overrides polish_options.max_evaluations; no polish if nothing is left). The benchmark's budget.

@@ -24,8 +24,13 @@ namespace gearopt::opt {
 enum class Infill { mean, lower_confidence_bound };
 [[nodiscard]] std::string to_string(Infill infill);
 
+// One options struct per concept: the GA itself (population, operators, coding, n_iter, seed, threads,
+// the progress callback) is the GaOptions the caller passes beside these; SurrogateGaOptions holds only
+// what the Kriging prescreening adds. It used to embed a copy of GaOptions that every caller (the config
+// reader, both commands, the benchmark, the pipeline, tests) had to keep equal to its own GaOptions by
+// hand; now a config has one GaOptions that the paper's GA, the surrogate GA and the pipeline's screening
+// GA all read. The GA's evaluation cache is always on here (a Kriging model of repeated points is singular).
 struct SurrogateGaOptions {
-    GaOptions ga;                          ///< population, operators, coding, seed, threads (cache always on)
     std::size_t pool_size = 200;           ///< candidates bred per generation, >= exact_per_generation
     std::size_t exact_per_generation = 10; ///< 1 .. n_pop - 1
     Infill infill = Infill::lower_confidence_bound;
@@ -36,14 +41,17 @@ struct SurrogateGaOptions {
                                            ///< best n_pop form the initial population
     KrigingOptions kriging;                ///< training cap: kriging.max_points
 
-    void validate(std::size_t dimension) const;  ///< InputError "SurrogateGaOptions: KEY = VALUE violates RULE"
+    /// ga.validate(dimension), then the rules that tie these settings to the GA's population; InputError
+    /// "SurrogateGaOptions: KEY = VALUE violates RULE" (or GaOptions's own message).
+    void validate(std::size_t dimension, const GaOptions& ga) const;
 };
 
 /// Spearman rank correlation (average ranks for ties); none if n < 3 or a side is constant.
 [[nodiscard]] std::optional<double> spearman_correlation(std::span<const double> a, std::span<const double> b);
 
 /// history[g].surrogate holds the diagnostics of generation g >= 1.
-[[nodiscard]] GaResult run_surrogate_ga(const Problem& problem, const SurrogateGaOptions& options);
-[[nodiscard]] GaResult run_surrogate_ga(EvaluationRecorder& recorder, const SurrogateGaOptions& options);
+[[nodiscard]] GaResult run_surrogate_ga(const Problem& problem, const GaOptions& ga, const SurrogateGaOptions& options);
+[[nodiscard]] GaResult run_surrogate_ga(EvaluationRecorder& recorder, const GaOptions& ga,
+                                        const SurrogateGaOptions& options);
 
 }  // namespace gearopt::opt

@@ -1,0 +1,46 @@
+// The reports of `gearopt bench` (opt::run_benchmark): console tables, summary.csv, traces.csv and the plots.
+// bench.json is built in src/io/json_reports.hpp (nlohmann stays out of public headers).
+#pragma once
+
+#include <gearopt/io/output.hpp>
+#include <gearopt/optimize/benchmark.hpp>
+
+#include <string>
+#include <vector>
+
+namespace gearopt::io {
+
+/// What bench.json reports beside the summary.
+struct BenchFacts {
+    std::string config, objective;
+    double extra_cost_ms = 0.0;
+    int threads = 1;
+    unsigned hardware_threads = 0;
+    double compliance_s = 0.0, wall_s = 0.0;
+    std::vector<std::string> warnings;
+};
+
+/// JSON keys and CSV columns: a wall time as printed ("0.1", "1", "10"), a target as "1pct".
+std::string seconds_label(double seconds);
+std::string target_label(double target);
+
+/// How the best-known value was obtained (bench.json best_known_how, the console).
+std::string best_known_how(const opt::BenchSummary& s);
+
+/// The three console tables (errors at budgets, errors at wall times, evaluations / seconds to the
+/// targets) and summary.csv.
+struct BenchTables {
+    std::string evals, time, target, summary_csv;
+};
+BenchTables bench_tables(const opt::BenchSummary& s);
+
+/// The break-even paragraph of the console.
+std::string break_even_text(const opt::BenchSummary& s);
+
+/// traces.csv: every exact evaluation of every run.
+std::string bench_traces_csv(const opt::BenchSummary& s);
+
+/// error_vs_evaluations.svg and error_vs_seconds.svg: median and quartile band per method (log axes).
+void write_bench_plots(const OutputDir& out, const opt::BenchSummary& s);
+
+}  // namespace gearopt::io

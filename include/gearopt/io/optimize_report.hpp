@@ -1,0 +1,34 @@
+// The reports of `gearopt optimize` (opt::optimize_gear): the console text, history.csv and the plots.
+// result.json is built in src/io/json_reports.hpp (nlohmann stays out of public headers).
+#pragma once
+
+#include <gearopt/contact/ltca.hpp>
+#include <gearopt/geometry/gear.hpp>
+#include <gearopt/io/output.hpp>
+#include <gearopt/optimize/gear_optimize.hpp>
+
+#include <string>
+
+namespace gearopt::io {
+
+/// What result.json reports beside the summary and the options.
+struct OptimizeRunFacts {
+    std::string config;
+    double wall_s = 0.0, compliance_s = 0.0;
+};
+
+/// The optimum in the paper's Table 5 form (roll angles and magnitudes of both flanks) and its lengths.
+std::string optimum_table(const ReliefDesign& d, const PairGeometry& g);
+
+/// What `gearopt optimize` prints on stdout before the list of files: the header line, the optimum, the
+/// peak-to-peak before and after and the objective line (wall_s: the command's wall time).
+std::string optimize_report(const opt::GearOptimizeSummary& s, const opt::GearOptimizeOptions& o, const PairGeometry& g,
+                            double wall_s);
+
+/// history.csv: one row per GA generation (empty table without a GA).
+std::string optimize_history_csv(const opt::OptimizeSummary& r);
+
+/// convergence.svg (best exact value against exact evaluations) and ste_before_after.svg.
+void write_optimize_plots(const OutputDir& out, const opt::GearOptimizeSummary& s, const contact::MeshModel& model);
+
+}  // namespace gearopt::io

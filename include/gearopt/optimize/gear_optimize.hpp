@@ -1,0 +1,67 @@
+// One library call for `gearopt optimize` on a gear pair (Ceres style): GearOptimizeOptions ->
+// optimize_gear(model, geometry, options) -> GearOptimizeSummary, every figure the command prints or writes.
+//   1. the baseline: the unmodified pair, one exact STE evaluation;
+//   2. the objective the case asks for: the nominal STE objective (peak-to-peak or harmonics), the robust
+//      mean + k std (reliability/robust.hpp) or the load-range statistic (load_range_problem.hpp);
+//   3. opt::optimize (run.hpp) on it: the same call the benchmark's methods make;
+//   4. certification: the reported design is evaluated once more with its curve (and its robust or
+//      load-range statistics), and must give the very value the run reported (NumericalError otherwise).
+// This is the top of the optimize stage: it uses the robust problem of reliability/, which itself builds on
+// optimize/'s gear problem (no header cycle: robust.hpp does not include this file).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gearopt/contact/ltca.hpp"
+#include "gearopt/geometry/gear.hpp"
+#include "gearopt/geometry/relief.hpp"
+#include "gearopt/optimize/gear_problem.hpp"
+#include "gearopt/optimize/load_range_problem.hpp"
+#include "gearopt/optimize/run.hpp"
+#include "gearopt/reliability/robust.hpp"
+
+namespace gearopt::opt {
+
+struct GearOptimizeOptions {
+    /// The optimiser (strategy, GA, surrogate, polish, pipeline, seed, threads, callbacks). Its certify
+    /// flag is not used: step 4 re-evaluates the design with its curve, which is the certification.
+    OptimizeOptions optimize;
+    GearObjective objective = GearObjective::peak_to_peak;
+    ReliefShape shape = ReliefShape::linear;
+    double max_magnitude_um = 40.0;
+    double torque_Nmm = 0.0;
+    std::optional<reliability::RobustSettings> robust;  ///< optimise the robust statistic instead
+    std::optional<LoadRangeSettings> load_range;        ///< optimise the load-range statistic instead
+    /// Called once the baseline is known, before the optimisation (progress lines).
+    std::function<void(const std::string& objective_name, double baseline_peak_to_peak_um)> on_start;
+};
+
+struct GearOptimizeSummary {
+    OptimizeSummary run;                   ///< the optimiser's summary (trace, GA history, pipeline phases)
+    std::string objective_name;            ///< peak_to_peak, harmonics, robust_mean_plus_k_std, load_range_max, ...
+    std::uint64_t seed = 0;                ///< the seed the run used
+    ReliefDesign design;                   ///< the certified optimum
+    contact::SteEvaluation eval;           ///< its exact STE evaluation
+    contact::SteSummary ste;
+    double objective_value = 0.0;          ///< == run.best_value (certified)
+    std::optional<reliability::RobustValue> robust_value;  ///< robust objective: its statistics
+    std::optional<std::vector<double>> level_pp;           ///< load-range objective: p-p per level [um]
+    std::vector<double> level_torques_Nmm;                 ///< load-range objective: the levels
+    contact::SteEvaluation baseline;       ///< the unmodified pair
+    contact::SteSummary baseline_ste;
+    double reduction_percent = 0.0;        ///< of the peak-to-peak against the baseline
+    std::size_t exact_evaluations = 0;     ///< the run's, + baseline + final re-evaluation
+    std::size_t ste_evaluations = 0;       ///< exact STE evaluations (a robust evaluation is M of them)
+};
+
+/// Throws NumericalError if the baseline or the optimum's load sharing does not converge, if no design
+/// could be evaluated, or if certification fails; InputError for options that violate their rules.
+[[nodiscard]] GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel>& model,
+                                                const PairGeometry& geometry, const GearOptimizeOptions& options);
+
+}  // namespace gearopt::opt

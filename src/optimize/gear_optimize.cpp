@@ -1,0 +1,93 @@
+// gearopt optimize as a library call (gear_optimize.hpp): baseline, the case's objective, opt::optimize and
+// the certification with the curve.
+#include "gearopt/optimize/gear_optimize.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "gearopt/common/error.hpp"
+
+namespace gearopt::opt {
+
+namespace {
+// The problem actually optimised: the nominal STE objective, or its robust or load-range form.
+struct GearTargets {
+    std::shared_ptr<const GearReliefProblem> nominal;
+    std::shared_ptr<const reliability::RobustReliefProblem> robust;
+    std::shared_ptr<const LoadRangeProblem> load_range;
+    const Problem& target() const {
+        return robust ? static_cast<const Problem&>(*robust)
+                      : load_range ? static_cast<const Problem&>(*load_range) : *nominal;
+    }
+    std::string objective_name(const GearOptimizeOptions& o) const {
+        return robust ? "robust_mean_plus_k_std" : load_range ? "load_range_" + to_string(o.load_range->statistic)
+                                                              : to_string(o.objective);
+    }
+};
+
+std::string exact_digits(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
+}
+
+// Step 4: the reported curve and values come from an exact evaluation of the reported design.
+void certify(const GearTargets& t, const contact::MeshModel& model, const PairGeometry& geometry, double torque,
+             GearOptimizeSummary& s) {
+    const OptimizeSummary& r = s.run;
+    if (r.status != OptimizeStatus::completed) throw NumericalError(r.message);
+    s.design = t.nominal->design(r.best_x);
+    validate_relief(s.design, geometry, "optimum");
+    s.eval = model.evaluate(s.design, torque);
+    if (!s.eval.ok()) throw NumericalError("the optimum's load sharing did not converge on re-evaluation");
+    s.ste = contact::summarize(model, s.eval);
+    s.objective_value = t.nominal->objective_of(s.eval);
+    if (t.robust) {
+        s.robust_value = t.robust->statistics(r.best_x);
+        if (!s.robust_value) throw NumericalError("the robust objective of the optimum failed on re-evaluation");
+        s.objective_value = t.robust->objective_of(*s.robust_value);
+    }
+    if (t.load_range) {
+        s.level_pp = t.load_range->per_level(r.best_x);
+        if (!s.level_pp) throw NumericalError("the load-range objective of the optimum failed on re-evaluation");
+        s.objective_value = t.load_range->combine(*s.level_pp);
+        s.level_torques_Nmm = t.load_range->torques_Nmm();
+    }
+    if (s.objective_value != r.best_value)
+        throw NumericalError("certification failed: re-evaluation gave " + exact_digits(s.objective_value) + " instead of " +
+                             exact_digits(r.best_value));
+}
+}  // namespace
+
+GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel>& model, const PairGeometry& geometry,
+                                  const GearOptimizeOptions& options) {
+    if (!model) throw std::logic_error("optimize_gear: null mesh model (a bug in the caller)");
+    const double torque = options.torque_Nmm;
+    GearTargets t;
+    t.nominal = std::make_shared<const GearReliefProblem>(model, options.shape, options.objective, torque,
+                                                          options.max_magnitude_um);
+    if (options.robust) t.robust = std::make_shared<const reliability::RobustReliefProblem>(t.nominal, *options.robust);
+    if (options.load_range) t.load_range = std::make_shared<const LoadRangeProblem>(t.nominal, *options.load_range);
+
+    GearOptimizeSummary s;
+    // 1. Baseline: the unmodified pair (one exact evaluation).
+    s.baseline = model->evaluate(no_relief(geometry), torque);
+    if (!s.baseline.ok()) throw NumericalError("the unmodified pair's load sharing did not converge");
+    s.baseline_ste = contact::summarize(*model, s.baseline);
+    s.objective_name = t.objective_name(options);
+    if (options.on_start) options.on_start(s.objective_name, s.baseline_ste.peak_to_peak_um);
+
+    // 2-3. The optimisation; its own re-evaluation would repeat step 4 without the curve.
+    OptimizeOptions o = options.optimize;
+    o.certify = false;
+    s.seed = o.seed.value_or(o.ga.seed);
+    s.run = optimize(t.target(), o);
+    certify(t, *model, geometry, torque, s);
+    s.exact_evaluations = s.run.evaluations + 2;  // + baseline and final re-evaluation
+    const std::size_t per_design = t.robust ? options.robust->samples : t.load_range ? options.load_range->levels : 1;
+    s.ste_evaluations = s.run.evaluations * per_design + 2;
+    s.reduction_percent = 100.0 * (1.0 - s.ste.peak_to_peak_um / s.baseline_ste.peak_to_peak_um);
+    return s;
+}
+
+}  // namespace gearopt::opt
