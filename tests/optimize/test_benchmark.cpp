@@ -2,12 +2,14 @@
 // quartiles, evaluations / time to a target, null when not reached, break-even arithmetic.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "gearopt/common/error.hpp"
 #include "gearopt/optimize/benchmark.hpp"
+#include "gearopt/optimize/run.hpp"
 #include "gearopt/optimize/test_problems.hpp"
 
 using namespace gearopt::opt;
@@ -134,4 +136,100 @@ TEST_CASE("bench: More-Wild data profile counts runs passing f <= f_L + tau (f_0
     const auto p2 = data_profile(runs, 0.01, 1.0, 1, kappas);  // thresholds 1.1, 1.02, 1.04
     CHECK(p1 == std::vector<double>{0.0, 1.0 / 3, 2.0 / 3, 2.0 / 3});
     CHECK(p2 == std::vector<double>{0.0, 1.0 / 3, 1.0 / 3, 2.0 / 3});
+}
+
+namespace {
+// The case-like options of the registry tests: a small GA so the GA methods fit a 200-evaluation budget.
+BenchSettings bench_registry_settings() {
+    BenchSettings bs;
+    bs.optimize.ga.n_pop = 20;
+    bs.optimize.surrogate.initial_design_size = 40;
+    bs.optimize.surrogate.exact_per_generation = 10;
+    bs.optimize.surrogate.pool_size = 50;
+    bs.threads = 1;
+    return bs;
+}
+
+bool same_trace(const BenchRun& run, const std::vector<TraceEntry>& trace) {
+    if (run.trace.size() != trace.size()) return false;
+    for (std::size_t i = 0; i < trace.size(); ++i)
+        if (run.trace[i].value != trace[i].value || run.trace[i].ok != trace[i].ok) return false;
+    return true;
+}
+}  // namespace
+
+TEST_CASE("bench: the registry lists each method once, with a description, and every method runs", "[optimize][bench]") {
+    const std::vector<BenchMethodInfo> info = benchmark_method_info();
+    const std::vector<std::string> names = benchmark_methods();
+    REQUIRE(!names.empty());
+    std::vector<std::string> sorted = names;
+    std::sort(sorted.begin(), sorted.end());
+    CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
+    CHECK(names.size() + skipped_methods().size() == info.size());
+    for (const auto& m : info) CHECK_FALSE(m.description.empty());
+    const Branin p;
+    const BenchSettings bs = bench_registry_settings();
+    for (const auto& m : names) {
+        INFO(m);
+        const BenchRun r = run_method(p, m, 3, 200, bs);
+        CHECK(r.method == m);
+        CHECK(r.trace.size() <= 200);
+        CHECK(!r.best_x.empty());
+    }
+}
+
+TEST_CASE("bench: the pipeline and GA methods are the very optimize call of gearopt optimize", "[optimize][bench][exact]") {
+    const Branin p;
+    const BenchSettings bs = bench_registry_settings();
+    OptimizeOptions o = bs.optimize;  // what `gearopt optimize` runs for the same case, seed and budget
+    o.seed = 5;
+    o.threads = 1;
+    o.certify = false;
+    o.pipeline.budget = 300;
+    const OptimizeSummary pipeline = optimize(p, o);
+    CHECK(same_trace(run_method(p, "pipeline", 5, 300, bs), pipeline.trace));
+    // paper-ga with budget 300 and population 20: 300 / 20 - 1 = 14 generations, no polish.
+    o.strategy = OptimizeStrategy::ga;
+    o.polish = false;
+    o.ga.n_iter = 14;
+    const OptimizeSummary ga = optimize(p, o);
+    const BenchRun bench_ga = run_method(p, "paper-ga", 5, 300, bs);
+    CHECK(bench_ga.generations == 14);
+    CHECK(same_trace(bench_ga, ga.trace));
+    // surrogate-ga: (300 - 40) / 10 = 26 generations.
+    o.strategy = OptimizeStrategy::surrogate;
+    o.ga.n_iter = 26;
+    CHECK(same_trace(run_method(p, "surrogate-ga", 5, 300, bs), optimize(p, o).trace));
+}
+
+TEST_CASE("bench: run_benchmark summarises every method against a refined best-known value", "[optimize][bench]") {
+    const Branin p;
+    BenchOptions o;
+    o.methods = {"random-search", "nlopt-direct-l"};
+    o.seeds = 2;
+    o.first_seed = 4;
+    o.budget = 150;
+    o.report_evaluations = {50, 150};
+    std::size_t runs = 0;
+    o.on_run = [&](const BenchRun&) { ++runs; };
+    const BenchSummary s = run_benchmark(p, p, o);
+    CHECK(runs == 4);
+    REQUIRE(s.methods.size() == 2);
+    CHECK(s.methods[0].name == "random-search");
+    CHECK(s.methods[1].runs.size() == 2);
+    CHECK(s.methods[1].runs[1].seed == 5);
+    CHECK(s.best_known.value <= s.best_known.over_runs);
+    CHECK(s.best_known.value == Approx(p.minimum_value()).epsilon(1e-6));  // the BOBYQA refinement finds it
+    for (const auto& m : s.methods) {
+        REQUIRE(m.at_evaluations.size() == 2);
+        REQUIRE(m.at_evaluations[1].error);
+        CHECK(m.at_evaluations[1].error->median == error_at_evaluations(m.runs, 150, s.best_known.value)->median);
+        CHECK(m.targets.size() == 2);
+        CHECK(m.data_profiles.size() == 3);
+    }
+    CHECK_FALSE(s.break_even);  // needs surrogate-ga and paper-ga
+    o.methods = {"random-search", "random-search"};
+    CHECK_THROWS_AS(run_benchmark(p, p, o), gearopt::InputError);
+    o.methods = {"no-such-method"};
+    CHECK_THROWS_AS(run_benchmark(p, p, o), gearopt::InputError);
 }
