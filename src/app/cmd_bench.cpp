@@ -14,7 +14,6 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/optimize/benchmark.hpp>
 #include <gearopt/optimize/gear_problem.hpp>
-#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <chrono>
 #include <cmath>
@@ -138,7 +137,7 @@ int run_bench(const BenchCli& o) {
 
     const io::BenchFacts facts{o.config, opt::to_string(s.objective), o.extra_cost_ms, o.threads,
                                std::thread::hardware_concurrency(), build.compliance_seconds, wall, c.geometry.warnings};
-    io::write_text(out.file("bench.json"), io::bench_json(r, facts).dump(2) + "\n");
+    io::write_text(out.file("bench.json"), io::bench_json_text(r, facts));
     io::write_text(out.file("summary.csv"), tables.summary_csv);
     io::write_text(out.file("traces.csv"), io::bench_traces_csv(r));
     io::write_bench_plots(out, r);

@@ -13,7 +13,6 @@
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 #include <gearopt/optimize/gear_optimize.hpp>
-#include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
 #include <chrono>
 #include <cstdio>
@@ -98,7 +97,7 @@ int run_optimize(const OptimizeCli& o) {
     std::cout << io::optimize_report(r, options, c.geometry, wall);
 
     const io::OptimizeRunFacts facts{o.config, wall, build.compliance_seconds};
-    io::write_text(out.file("result.json"), io::optimize_result_json(r, options, facts, c).dump(2) + "\n");
+    io::write_text(out.file("result.json"), io::optimize_result_json_text(r, options, facts, c));
     io::write_text(out.file("history.csv"), io::optimize_history_csv(r.run));
     io::write_optimize_plots(out, r, *build.model);
     io::write_plot(out.file("kchart"), kchart_plot(kchart(r.design, c.geometry), "K-chart of the optimum"));

@@ -163,4 +163,11 @@ nlohmann::json bench_json(const opt::BenchSummary& s, const BenchFacts& f) {
     return j;
 }
 
+std::string optimize_result_json_text(const opt::GearOptimizeSummary& s, const opt::GearOptimizeOptions& o,
+                                     const OptimizeRunFacts& f, const Case& cs) {
+    return optimize_result_json(s, o, f, cs).dump(2) + "\n";
+}
+
+std::string bench_json_text(const opt::BenchSummary& s, const BenchFacts& f) { return bench_json(s, f).dump(2) + "\n"; }
+
 }  // namespace gearopt::io

@@ -1,5 +1,5 @@
 // The reports of `gearopt bench` (opt::run_benchmark): console tables, summary.csv, traces.csv and the plots.
-// bench.json is built in src/io/json_reports.hpp (nlohmann stays out of public headers).
+// bench.json is built in src/io/optimize_json.cpp (nlohmann stays out of public headers and of app/).
 #pragma once
 
 #include <gearopt/io/output.hpp>
@@ -19,6 +19,9 @@ struct BenchFacts {
     double compliance_s = 0.0, wall_s = 0.0;
     std::vector<std::string> warnings;
 };
+
+/// bench.json as text (built with nlohmann in src/io/optimize_json.cpp, so the command needs no JSON header).
+std::string bench_json_text(const opt::BenchSummary& s, const BenchFacts& f);
 
 /// JSON keys and CSV columns: a wall time as printed ("0.1", "1", "10"), a target as "1pct".
 std::string seconds_label(double seconds);

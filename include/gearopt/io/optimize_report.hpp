@@ -1,9 +1,10 @@
 // The reports of `gearopt optimize` (opt::optimize_gear): the console text, history.csv and the plots.
-// result.json is built in src/io/json_reports.hpp (nlohmann stays out of public headers).
+// result.json is built in src/io/optimize_json.cpp (nlohmann stays out of public headers and of app/).
 #pragma once
 
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/geometry/gear.hpp>
+#include <gearopt/io/config.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/optimize/gear_optimize.hpp>
 
@@ -16,6 +17,10 @@ struct OptimizeRunFacts {
     std::string config;
     double wall_s = 0.0, compliance_s = 0.0;
 };
+
+/// result.json as text (built with nlohmann in src/io/optimize_json.cpp, so the command needs no JSON header).
+std::string optimize_result_json_text(const opt::GearOptimizeSummary& s, const opt::GearOptimizeOptions& o,
+                                     const OptimizeRunFacts& f, const Case& cs);
 
 /// The optimum in the paper's Table 5 form (roll angles and magnitudes of both flanks) and its lengths.
 std::string optimum_table(const ReliefDesign& d, const PairGeometry& g);
