@@ -1,5 +1,5 @@
 // The JSON outputs of the library (geometry.json, ste.json, harris.json, dynamics.json, reliability.json,
-// the relief and geometry objects of result.json) and the reader of result.json files.
+// result.json of optimize, bench.json) and the reader of result.json files.
 //
 // Private to the io/ and app/ layers (and the tests): nlohmann-json is a heavy header, so no public header
 // under include/ includes it. src/app/ and tests/ reach this file through their include path
@@ -14,8 +14,13 @@
 #include <gearopt/geometry/run.hpp>
 #include <gearopt/io/dynamics_report.hpp>
 #include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/bench_report.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/io/optimize_report.hpp>
 #include <gearopt/io/reliability_report.hpp>
 #include <gearopt/io/report.hpp>
+#include <gearopt/optimize/benchmark.hpp>
+#include <gearopt/optimize/gear_optimize.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -52,5 +57,12 @@ nlohmann::json to_json(const dyn::DynamicsSummary& s, const std::string& config,
 /// reliability.json of `gearopt reliability`: the inputs' paths, every figure of the summary, the nominal
 /// relief (relief_json on the input's pair) and the geometry's warnings.
 nlohmann::json reliability_json(const reliability::ReliabilitySummary& s, const ReliabilityInput& input);
+
+/// result.json of gearopt optimize (contract "optimize").
+nlohmann::json optimize_result_json(const opt::GearOptimizeSummary& s, const opt::GearOptimizeOptions& o,
+                                    const OptimizeRunFacts& f, const Case& cs);
+
+/// bench.json of gearopt bench.
+nlohmann::json bench_json(const opt::BenchSummary& s, const BenchFacts& f);
 
 }  // namespace gearopt::io
