@@ -94,7 +94,7 @@ TEST_CASE("the default pipeline reaches the best-known design of paper case D", 
                                          s.max_magnitude_um);
     // Best-known 1.4498180 um (README, Optimizer: found by every method's long runs, none lower). Seed 1 of
     // the shipped defaults, 1000 exact evaluations.
-    const opt::PipelineResult r = opt::run_pipeline(problem, s.pipeline);
+    const opt::PipelineResult r = opt::run_pipeline(problem, s.optimize.pipeline, s.optimize.ga, s.optimize.surrogate);
     INFO("pipeline seed 1: " << r.best_value << " um, " << r.hops << " hops (" << r.hops_alternative << " from alternatives, "
                              << r.hops_improved << " improved)");
     CHECK(r.evaluations <= 1000);

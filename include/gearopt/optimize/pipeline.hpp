@@ -60,7 +60,6 @@ struct PipelineOptions {
     double hop_min_radius = 1e-3;      ///< the coarse polish of a hop stops below this trust radius
     std::size_t hop_evaluations = 200; ///< at most this many exact evaluations per hop
     double final_fraction = 0.06;      ///< share kept for the fine polish of the best (with basin hopping)
-    SurrogateGaOptions surrogate;      ///< n_iter set from the budget; seed and threads from here
     /// max_evaluations, starts, seed and threads set here. The pipeline's CMA-ES population is 20 (not
     /// CMA-ES's 4 + 3 ln d = 10): better on case D at 1000 evaluations, seeds 1-15 and 101-115 (README).
     CmaesOptions cmaes = pipeline_cmaes_defaults();
@@ -88,8 +87,15 @@ struct PipelineResult {
     GaResult ga;                              ///< the surrogate GA's run (empty history if skipped)
 };
 
-[[nodiscard]] PipelineResult run_pipeline(EvaluationRecorder& recorder, const PipelineOptions& options);
-[[nodiscard]] PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options);
+/// `ga` and `surrogate` are the screening GA's settings (the same structs the paper's GA and the surrogate
+/// GA take, so a config holds each once); its n_iter and initial design are sized from the budget, its
+/// seed and threads are options.seed / options.threads.
+[[nodiscard]] PipelineResult run_pipeline(EvaluationRecorder& recorder, const PipelineOptions& options,
+                                          const GaOptions& ga = GaOptions{},
+                                          const SurrogateGaOptions& surrogate = SurrogateGaOptions{});
+[[nodiscard]] PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& options,
+                                          const GaOptions& ga = GaOptions{},
+                                          const SurrogateGaOptions& surrogate = SurrogateGaOptions{});
 
 /// Phase 3 alone: polishes the recorder's best point with options.polish (automatic: minimax if the
 /// problem has a curve, else BOBYQA), then, if options.polish_starts > 1, the next best distinct designs
