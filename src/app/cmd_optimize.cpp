@@ -75,9 +75,11 @@ void print_pipeline_phases(const opt::OptimizeSummary& r) {
     if (!r.pipeline || r.status == opt::OptimizeStatus::no_feasible_point) return;
     const opt::PipelineResult& pr = *r.pipeline;
     if (pr.ga_evaluations > 0) std::fprintf(stderr, "pipeline: surrogate GA %zu evals (best %.6f um)\n", pr.ga_evaluations, pr.ga_best);
-    std::fprintf(stderr, "pipeline: CMA-ES %zu runs, %zu evals (best %.6f um), %s polish %zu evals (%s)\n", pr.cmaes_runs,
-                 pr.global_evaluations, pr.global_best, pr.polish_used.c_str(), pr.polish_evaluations,
-                 pr.polish_stop_reason.c_str());
+    std::fprintf(stderr, "pipeline: CMA-ES %zu runs, %zu evals (best %.6f um)", pr.cmaes_runs, pr.global_evaluations, pr.global_best);
+    if (pr.hops > 0)
+        std::fprintf(stderr, "; basin hopping %zu hops (%zu from alternative designs, %zu improved), %zu evals", pr.hops,
+                     pr.hops_alternative, pr.hops_improved, pr.hop_evaluations);
+    std::fprintf(stderr, "; %s polish %zu evals (%s)\n", pr.polish_used.c_str(), pr.polish_evaluations, pr.polish_stop_reason.c_str());
 }
 
 int run_optimize(const OptimizeCli& o) {

@@ -57,6 +57,10 @@ nlohmann::json optimize_result_json(const opt::GearOptimizeSummary& s, const opt
                          {"cmaes_runs", static_cast<long long>(pr.cmaes_runs)},
                          {"global_evaluations", static_cast<long long>(pr.global_evaluations)},
                          {"global_best_um", pr.global_best},
+                         {"hop_evaluations", static_cast<long long>(pr.hop_evaluations)},
+                         {"hops", static_cast<long long>(pr.hops)},
+                         {"hops_from_alternatives", static_cast<long long>(pr.hops_alternative)},
+                         {"hops_improved", static_cast<long long>(pr.hops_improved)},
                          {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)}};
     }
     j["parameters"] = nlohmann::json::object();

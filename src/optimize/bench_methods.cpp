@@ -259,6 +259,15 @@ void run_pagmo_cmaes_polish(BenchMethodCall& c) {
     run_pagmo(c.recorder, "pagmo-cmaes", make_pagmo_cmaes, c.seed, c.budget - reserve);
     if (c.recorder.evaluations() < c.budget) (void)polish_designs(c.recorder, p, c.budget - c.recorder.evaluations());
 }
+
+// The peer with the pipeline's basin hopping and final polish on the same share of the budget.
+void run_pagmo_cmaes_hops(BenchMethodCall& c) {
+    PipelineOptions p = pipeline_for_run(c.settings, c.seed, c.budget);
+    if (p.hop_fraction < 0.0) p.hop_fraction = kAutoHopFraction;
+    const std::size_t reserve = static_cast<std::size_t>(std::round(tail_fraction(p, c.recorder.problem()) * double(c.budget)));
+    run_pagmo(c.recorder, "pagmo-cmaes", make_pagmo_cmaes, c.seed, c.budget - reserve);
+    if (c.recorder.evaluations() < c.budget) (void)hop_and_polish(c.recorder, p, c.budget - c.recorder.evaluations());
+}
 #endif
 
 void run_random_search(BenchMethodCall& c) {
@@ -291,6 +300,12 @@ std::vector<BenchMethod> make_bench_registry() {
                         [](PipelineOptions& p) { p.cmaes.lambda = 0; }),
         pipeline_method("pipeline-snap", "pipeline with the active-bound probe before each polish (bound_snap 0.1)",
                         [](PipelineOptions& p) { p.bound_snap = 0.1; }),
+        pipeline_method("pipeline-nohop", "pipeline without basin hopping: CMA-ES, then the polish of 3 designs (the earlier default)",
+                        [](PipelineOptions& p) { p.hop_fraction = 0.0; }),
+        pipeline_method("pipeline-hops", "pipeline with basin hopping whatever the objective (automatic: only for a peak-to-peak)",
+                        [](PipelineOptions& p) { p.hop_fraction = kAutoHopFraction; }),
+        pipeline_method("pipeline-randomhops", "pipeline with random basin hops only (no alternative designs of the problem)",
+                        [](PipelineOptions& p) { p.hop_alternatives = false; }),
         pipeline_method("pipeline-prescreen", "pipeline with Kriging pre-selection of the CMA-ES offspring (factor 6)",
                         [](PipelineOptions& p) { p.cmaes.prescreen_factor = 6; }),
         ga_method("paper-ga", "the paper's binary GA, every string evaluated exactly", OptimizeStrategy::ga, false),
@@ -321,9 +336,11 @@ std::vector<BenchMethod> make_bench_registry() {
     }));
     m.push_back({"pagmo-cmaes+polish", "pagmo2 CMA-ES, then the pipeline's polish on its share of the budget",
                  run_pagmo_cmaes_polish, ""});
+    m.push_back({"pagmo-cmaes+hops", "pagmo2 CMA-ES, then the pipeline's basin hopping and final polish on their share of the budget",
+                 run_pagmo_cmaes_hops, ""});
 #else
     const std::string why = "gearopt was built without pagmo2 (find_package(Pagmo) failed)";
-    for (const char* name : {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso", "pagmo-cmaes+polish"})
+    for (const char* name : {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso", "pagmo-cmaes+polish", "pagmo-cmaes+hops"})
         m.push_back({name, "pagmo2 peer", nullptr, why});
 #endif
     m.push_back({"random-search", "uniform random points in the box", run_random_search, ""});

@@ -13,6 +13,13 @@
 namespace gearopt::opt {
 
 namespace {
+// hop_fraction resolved: automatic = kAutoHopFraction for a problem with a curve, else 0; 0 without a polish.
+double hop_fraction_of(const PipelineOptions& o, const Problem& problem) {
+    if (o.polish == PolishKind::none) return 0.0;
+    if (o.hop_fraction >= 0.0) return o.hop_fraction;
+    return problem.has_curve() ? kAutoHopFraction : 0.0;
+}
+
 constexpr std::size_t kMinRestartBudget = 50;  // below this, leftover budget is not worth a CMA-ES run
 
 // The GA phase fits the budget only if it can evaluate an initial population and one generation.
@@ -136,7 +143,7 @@ HopCount basin_hopping(EvaluationRecorder& rec, const PipelineOptions& o, std::s
     double alternatives_of = kInf;
     while (rec.evaluations() + std::max(kMinHop, 2 * d + 4) <= end) {
         const double before = rec.best_value();
-        if (before < alternatives_of) {  // a new best: its alternative designs first
+        if (o.hop_alternatives && before < alternatives_of) {  // a new best: its alternative designs first
             alternatives_of = before;
             alternatives = rec.problem().alternative_designs(rec.best_x());
             std::reverse(alternatives.begin(), alternatives.end());
@@ -241,7 +248,6 @@ PipelineResult run_pipeline(const Problem& problem, const PipelineOptions& optio
 }
 
 namespace {
-void finish_with_hops(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, PipelineResult& res);
 void finish_with_restarts(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, std::size_t first_point,
                           PipelineResult& res);
 }  // namespace
@@ -274,13 +280,8 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, c
     c.starts = distinct_best(pts, vals, problem.bounds(), o.starts, o.start_separation);
     c.seed = o.seed;
     c.threads = o.threads;
-    const double hop_fraction = o.polish == PolishKind::none ? 0.0
-                                : o.hop_fraction >= 0.0     ? o.hop_fraction
-                                : problem.has_curve()       ? kAutoHopFraction
-                                                            : 0.0;
-    const double tail_fraction = hop_fraction > 0.0 ? hop_fraction + o.final_fraction : o.polish_fraction;
-    const auto polish_budget =
-        o.polish == PolishKind::none ? 0 : static_cast<std::size_t>(std::round(tail_fraction * double(o.budget)));
+    const bool hops = hop_fraction_of(o, problem) > 0.0;
+    const auto polish_budget = static_cast<std::size_t>(std::round(tail_fraction(o, problem) * double(o.budget)));
     const std::size_t global_end = end - std::min(polish_budget, end - rec.evaluations());
     if (global_end > rec.evaluations()) {
         c.max_evaluations = global_end - rec.evaluations();
@@ -289,8 +290,8 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, c
     res.global_evaluations = used() - res.ga_evaluations;
     res.global_best = rec.best_value();
 
-    if (hop_fraction > 0.0) {
-        finish_with_hops(rec, o, end, res);
+    if (hops) {
+        hop_and_polish(rec, o, end - rec.evaluations(), &res);
     } else {
         finish_with_restarts(rec, o, end, first_point, res);
     }
@@ -300,23 +301,31 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, c
     return res;
 }
 
-namespace {
-// Phase 3 with basin hopping: hops until final_fraction of the budget is left, the fine polish of the
-// best, then hops again with whatever the polish did not need.
-void finish_with_hops(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t end, PipelineResult& res) {
-    const std::size_t e0 = rec.evaluations();
+std::size_t hop_and_polish(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, PipelineResult* res) {
+    const std::size_t e0 = rec.evaluations(), end = e0 + budget;
     const auto final_budget = static_cast<std::size_t>(std::round(o.final_fraction * double(o.budget)));
-    HopCount h = basin_hopping(rec, o, end - std::min(final_budget, end - rec.evaluations()), &res);
+    const HopCount h = basin_hopping(rec, o, end - std::min(final_budget, budget), res);
     const std::size_t hop_end = rec.evaluations();
-    polish_from(rec, o, rec.best_x(), end - rec.evaluations(), &res);
+    if (rec.has_best()) polish_from(rec, o, rec.best_x(), end - rec.evaluations(), res);
     const std::size_t fine = rec.evaluations() - hop_end;
-    const HopCount more = basin_hopping(rec, o, end, &res);
-    res.hops = h.hops + more.hops;
-    res.hops_alternative = h.alternatives + more.alternatives;
-    res.hops_improved = h.improved + more.improved;
-    res.polish_evaluations += fine;
-    res.hop_evaluations = rec.evaluations() - e0 - fine;
+    const HopCount more = basin_hopping(rec, o, end, res);
+    if (res) {
+        res->hops += h.hops + more.hops;
+        res->hops_alternative += h.alternatives + more.alternatives;
+        res->hops_improved += h.improved + more.improved;
+        res->polish_evaluations += fine;
+        res->hop_evaluations += rec.evaluations() - e0 - fine;
+    }
+    return rec.evaluations() - e0;
 }
+
+double tail_fraction(const PipelineOptions& o, const Problem& problem) {
+    if (o.polish == PolishKind::none) return 0.0;
+    const double hops = hop_fraction_of(o, problem);
+    return hops > 0.0 ? hops + o.final_fraction : o.polish_fraction;
+}
+
+namespace {
 
 // Phase 3 without it: polish; unused budget goes back to CMA-ES restarts (random means, a new seed each round),
     //    followed by a polish of the new best if it moved.

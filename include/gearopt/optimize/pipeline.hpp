@@ -60,6 +60,7 @@ struct PipelineOptions {
     double hop_min_radius = 1e-3;      ///< the coarse polish of a hop stops below this trust radius
     std::size_t hop_evaluations = 200; ///< at most this many exact evaluations per hop
     double final_fraction = 0.06;      ///< share kept for the fine polish of the best (with basin hopping)
+    bool hop_alternatives = true;      ///< hops start from Problem::alternative_designs first (false: random only)
     /// max_evaluations, starts, seed and threads set here. The pipeline's CMA-ES population is 20 (not
     /// CMA-ES's 4 + 3 ln d = 10): better on case D at 1000 evaluations, seeds 1-15 and 101-115 (README).
     CmaesOptions cmaes = pipeline_cmaes_defaults();
@@ -104,6 +105,17 @@ struct PipelineResult {
 /// (optional) receives the polish used and its last stop reason.
 std::size_t polish_designs(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
                            std::size_t first_point = 0, PipelineResult* result = nullptr);
+
+/// Phase 3 with basin hopping alone (what run_pipeline does after CMA-ES when hop_fraction > 0): hops from
+/// the recorder's best design until options.final_fraction of options.budget is left of `budget`, the fine
+/// polish of the best, then hops with what is left; at most `budget` exact evaluations. `result`
+/// (optional) receives the hop counts, the polish used and its evaluations. Returns the evaluations.
+std::size_t hop_and_polish(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
+                           PipelineResult* result = nullptr);
+
+/// The share of the budget the phases after CMA-ES reserve: hop_fraction + final_fraction with basin
+/// hopping (hop_fraction resolved for `problem`), else polish_fraction; 0 without a polish.
+[[nodiscard]] double tail_fraction(const PipelineOptions& options, const Problem& problem);
 
 /// The best designs of `values`/`points` (problem units), best first, each at scaled Euclidean
 /// distance >= separation from those already chosen; at most `count`.
