@@ -308,8 +308,10 @@ std::size_t hop_and_polish(EvaluationRecorder& rec, const PipelineOptions& o, st
     const std::size_t hop_end = rec.evaluations();
     if (rec.has_best()) polish_from(rec, o, rec.best_x(), end - rec.evaluations(), res);
     const std::size_t fine = rec.evaluations() - hop_end;
-    const HopCount more = basin_hopping(rec, o, end, res);
+    const std::string fine_stop = res ? res->polish_stop_reason : std::string();
+    const HopCount more = basin_hopping(rec, o, end, res);  // what the fine polish did not need
     if (res) {
+        res->polish_stop_reason = fine_stop;  // the result's polish is the fine one, not the last hop's
         res->hops += h.hops + more.hops;
         res->hops_alternative += h.alternatives + more.alternatives;
         res->hops_improved += h.improved + more.improved;

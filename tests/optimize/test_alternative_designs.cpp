@@ -1,7 +1,8 @@
 // The gear problem's alternative designs (GearReliefProblem::alternative_designs), the starting points of
 // the pipeline's basin hopping: a mate transfer keeps the relief along the path of contact exactly; the
 // long/short moves scale the lengths on the line of action; all stay in the bounds. And the shipped
-// default pipeline on paper case D reaches the best-known design.
+// default pipeline on paper case D reaches the best-known design (fast: 1000 evaluations, about 1 s with
+// the compliance cached).
 #include <catch2/catch.hpp>
 
 #include "support/test_support.hpp"
@@ -87,7 +88,7 @@ TEST_CASE("mate transfers of an end relieved on both gears add the magnitudes", 
     CHECK(p.alternative_designs(std::vector<double>{b.upper[0], 0.0, b.lower[2], 0.0, b.upper[4], 0.0, b.lower[6], 0.0}).empty());
 }
 
-TEST_CASE("the default pipeline reaches the best-known design of paper case D", "[known-optimum][slow]") {
+TEST_CASE("the default pipeline reaches the best-known design of paper case D", "[known-optimum]") {
     const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
     const io::OptimizeSettings s = io::read_optimize_settings(c.config);
     const opt::GearReliefProblem problem(test::model_of(c, 1.0), s.shape, s.objective, c.config.pair.torque_Nmm,
