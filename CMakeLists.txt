@@ -93,9 +93,15 @@ if(GEAROPT_BUILD_TESTS)
   # One batch per stage folder: the files of a stage share their using-declarations, other stages' do not
   # leak into them.
   set(GEAROPT_TEST_SOURCES "")
+  # tests/common (the shared helpers' own tests: a few small files) joins the geometry batch: a batch of its
+  # own would parse Catch2 and the headers once more for little code.
   foreach(stage common geometry fem contact optimize reliability dynamics io app)
     file(GLOB stage_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${stage}/*.cpp)
-    set_source_files_properties(${stage_tests} PROPERTIES UNITY_GROUP ${stage})
+    set(group ${stage})
+    if(stage STREQUAL "common")
+      set(group geometry)
+    endif()
+    set_source_files_properties(${stage_tests} PROPERTIES UNITY_GROUP ${group})
     list(APPEND GEAROPT_TEST_SOURCES ${stage_tests})
   endforeach()
   add_executable(gearopt_tests tests/catch_main.cpp ${GEAROPT_TEST_SOURCES})
