@@ -3,6 +3,7 @@
 #include <gearopt/common/units.hpp>
 
 #include <gearopt/common/error.hpp>
+#include <gearopt/geometry/relief_parameters.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -52,61 +53,70 @@ std::vector<std::size_t> GearReliefProblem::paper_string_order() {
     return {0, 1, 2, 3, 6, 7, 4, 5};
 }
 
-std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::span<const double> x) const {
-    if (x.size() != 8) throw std::invalid_argument("GearReliefProblem::alternative_designs: a design has 8 parameters");
+namespace {
+// One end of the path of contact: the tip relief of one gear and the root relief of its mate meet there
+// (recess, E: pinion tip and gear root; approach, A: gear tip and pinion root). Lengths on the line of
+// action from that end: L_Ca = r_b (ξ_tip − ξ_ts) from the tip, L_Cf = r_b (ξ_rs − ξ_sap) from the start of
+// active profile.
+struct PathEnd {
+    FlankReliefParameters ReliefParameters::*tip_flank;   // the gear whose tip acts here
+    FlankReliefParameters ReliefParameters::*root_flank;  // its mate, whose root acts here
+    double tip_rb, tip_roll, root_rb, root_sap;
+
+    double tip_length(const ReliefParameters& p) const { return tip_rb * (tip_roll - (p.*tip_flank).tip_start_roll_deg * kRadPerDeg); }
+    double root_length(const ReliefParameters& p) const { return root_rb * ((p.*root_flank).root_start_roll_deg * kRadPerDeg - root_sap); }
+    void set_tip_length(ReliefParameters& p, double L) const { (p.*tip_flank).tip_start_roll_deg = (tip_roll - L / tip_rb) * kDegPerRad; }
+    void set_root_length(ReliefParameters& p, double L) const { (p.*root_flank).root_start_roll_deg = (root_sap + L / root_rb) * kDegPerRad; }
+    double& tip_mag(ReliefParameters& p) const { return (p.*tip_flank).tip_mag_um; }
+    double& root_mag(ReliefParameters& p) const { return (p.*root_flank).root_mag_um; }
+};
+}  // namespace
+
+std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::span<const double> xv) const {
+    const ReliefParameters x = from_design_vector(xv);
+    const ReliefParameters lo = from_design_vector(bounds_.lower), hi = from_design_vector(bounds_.upper);
     const PairGeometry& g = model_->geometry();
-    const double rb1 = g.pinion.rb, rb2 = g.gear.rb;
-    // Lengths on the line of action from the path ends: L_Ca from the tip, L_Cf from the start of active profile.
-    const double pinion_tip = rb1 * (g.roll1.tip - x[0] * kRadPerDeg), gear_root = rb2 * (x[6] * kRadPerDeg - g.roll2.sap);
-    const double pinion_root = rb1 * (x[2] * kRadPerDeg - g.roll1.sap), gear_tip = rb2 * (g.roll2.tip - x[4] * kRadPerDeg);
-    const double recess_mag = x[1] + x[7], recess_len = x[1] >= x[7] ? pinion_tip : gear_root;
-    const double approach_mag = x[3] + x[5], approach_len = x[3] >= x[5] ? pinion_root : gear_tip;
-    const std::vector<double> base(x.begin(), x.end());
+    const PathEnd recess{&ReliefParameters::pinion, &ReliefParameters::gear, g.pinion.rb, g.roll1.tip, g.gear.rb, g.roll2.sap};
+    const PathEnd approach{&ReliefParameters::gear, &ReliefParameters::pinion, g.gear.rb, g.roll2.tip, g.pinion.rb, g.roll1.sap};
+    // A magnitude below 1 % of its range counts as no relief: a transfer of it would be x itself.
+    const double negligible = 0.01 * (hi.pinion.tip_mag_um - lo.pinion.tip_mag_um);
     std::vector<std::vector<double>> out;
-    auto add = [&](std::vector<double> y, std::size_t emptied) {
-        // Already (nearly) on the other gear only: the transfer is x itself, not worth a polish.
-        if (base[emptied] <= 0.01 * (bounds_.upper[emptied] - bounds_.lower[emptied])) return;
-        for (std::size_t k = 0; k < 8; ++k) y[k] = std::clamp(y[k], bounds_.lower[k], bounds_.upper[k]);
+    auto keep = [&](const ReliefParameters& p) {
+        std::vector<double> y = to_design_vector(p);
+        for (std::size_t k = 0; k < y.size(); ++k) y[k] = std::clamp(y[k], bounds_.lower[k], bounds_.upper[k]);
         out.push_back(std::move(y));
     };
-    {  // recess onto the gear's root; the pinion's tip relief off (its start back at the tip)
-        std::vector<double> y = base;
-        y[0] = bounds_.upper[0], y[1] = 0.0, y[7] = recess_mag, y[6] = (g.roll2.sap + recess_len / rb2) * kDegPerRad;
-        add(y, 1);
+    // Mate transfers: both reliefs of an end onto one gear, magnitude = the sum, length = the larger one's;
+    // the emptied relief's start goes back to its end (zero length), the other end stays as it is.
+    for (const PathEnd* e : {&recess, &approach}) {
+        ReliefParameters p = x;
+        const double sum = e->tip_mag(p) + e->root_mag(p);
+        const double L = e->tip_mag(p) >= e->root_mag(p) ? e->tip_length(x) : e->root_length(x);
+        if (e->tip_mag(p) > negligible) {  // onto the root
+            ReliefParameters r = x;
+            e->tip_mag(r) = 0.0, e->set_tip_length(r, 0.0);
+            e->root_mag(r) = sum, e->set_root_length(r, L);
+            keep(r);
+        }
+        if (e->root_mag(p) > negligible) {  // onto the tip
+            ReliefParameters t = x;
+            e->root_mag(t) = 0.0, e->set_root_length(t, 0.0);
+            e->tip_mag(t) = sum, e->set_tip_length(t, L);
+            keep(t);
+        }
     }
-    {  // recess onto the pinion's tip
-        std::vector<double> y = base;
-        y[6] = bounds_.lower[6], y[7] = 0.0, y[1] = recess_mag, y[0] = (g.roll1.tip - recess_len / rb1) * kDegPerRad;
-        add(y, 7);
-    }
-    {  // approach onto the pinion's root
-        std::vector<double> y = base;
-        y[4] = bounds_.upper[4], y[5] = 0.0, y[3] = approach_mag, y[2] = (g.roll1.sap + approach_len / rb1) * kDegPerRad;
-        add(y, 5);
-    }
-    {  // approach onto the gear's tip
-        std::vector<double> y = base;
-        y[2] = bounds_.lower[2], y[3] = 0.0, y[5] = approach_mag, y[4] = (g.roll2.tip - approach_len / rb2) * kDegPerRad;
-        add(y, 3);
-    }
-    // Long and short relief: each end's reliefs (both gears) 1.5 times longer, and 1.5 times shorter, on
-    // the line of action, magnitudes kept. Chosen on case D, seeds 1-60: factor 1.2 / 1.35 / 1.5 / 1.8 gave
-    // 65 / 73 / 77 / 78 % of the runs within 1 % of the best-known (58 % without these moves; README).
+    // Long and short relief: each relieved end's reliefs (both gears) 1.5 times longer, and 1.5 times
+    // shorter, on the line of action, magnitudes kept. Chosen on case D, seeds 1-60: factor 1.2 / 1.35 /
+    // 1.5 / 1.8 gave 65 / 73 / 77 / 78 % of the runs within 1 % of the best-known (58 % without these
+    // moves; README).
     constexpr double kLengthFactor = 1.5;
     for (const double f : {kLengthFactor, 1.0 / kLengthFactor}) {
-        for (const bool recess : {true, false}) {
-            const double mag = recess ? recess_mag : approach_mag;
-            if (mag <= 0.01 * (bounds_.upper[1] - bounds_.lower[1])) continue;  // no relief at that end
-            std::vector<double> y = base;
-            if (recess) {
-                y[0] = (g.roll1.tip - f * pinion_tip / rb1) * kDegPerRad;
-                y[6] = (g.roll2.sap + f * gear_root / rb2) * kDegPerRad;
-            } else {
-                y[2] = (g.roll1.sap + f * pinion_root / rb1) * kDegPerRad;
-                y[4] = (g.roll2.tip - f * gear_tip / rb2) * kDegPerRad;
-            }
-            for (std::size_t k = 0; k < 8; ++k) y[k] = std::clamp(y[k], bounds_.lower[k], bounds_.upper[k]);
-            out.push_back(std::move(y));
+        for (const PathEnd* e : {&recess, &approach}) {
+            ReliefParameters p = x;
+            if (e->tip_mag(p) + e->root_mag(p) <= negligible) continue;  // no relief at that end
+            e->set_tip_length(p, f * e->tip_length(x));
+            e->set_root_length(p, f * e->root_length(x));
+            keep(p);
         }
     }
     return out;
