@@ -14,7 +14,8 @@
 # few seconds). Nothing is written into the repository.
 # In the printed commands, gearopt is build/release/gearopt and OUT/ the temporary folder; CASE_D is the
 # default case D optimum (`gearopt optimize configs/paper_case_d.toml`, seed 1), the RESULT.json of the
-# README's reliability, resolution, robust, dynamics and Harris figures.
+# README's reliability, resolution, robust, dynamics and Harris figures; PREV_D the previous default's
+# optimum (the same run without basin hopping, `[optimizer] hop_fraction = 0`), which the README compares.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -22,7 +23,7 @@ quick=0
 for arg in "$@"; do
   case $arg in
     --quick) quick=1 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "readme_figures.sh: unknown argument '$arg' (use --quick or --help)" >&2; exit 1 ;;
   esac
 done
@@ -87,7 +88,15 @@ done
 
 section "Reliability of CASE_D (100 samples) and its band table"
 run rel "$bin" reliability "$W/CASE_D/result.json" --samples 100 --out "$W/rel"
-pick rel 'sigma|p-p \[um\]|better than nominal|^  (<0|[0-9]+-[0-9]+|>100) |most sensitive|<- most'
+pick rel 'sigma|p-p \[um\]|better than nominal|^  (<0|[0-9]+-[0-9]+|>100) |^  [a-z]+\.[a-z_]+ +[0-9.]+ |most sensitive parameter'
+
+section "Previous default (PREV_D: configs/paper_case_d.toml with [optimizer] hop_fraction = 0, no basin hopping), for the comparisons"
+sed 's/^budget = 1000 /hop_fraction = 0\nbudget = 1000 /' configs/paper_case_d.toml >"$W/prev_d.toml"
+grep -q '^hop_fraction = 0$' "$W/prev_d.toml" || { echo "readme_figures.sh: could not set hop_fraction = 0" >&2; exit 1; }
+run opt_prev "$bin" optimize "$W/prev_d.toml" --seed 1 --out "$W/PREV_D"
+pick opt_prev '^pipeline:|p-p \[um\]|objective '
+run rel_prev "$bin" reliability "$W/PREV_D/result.json" --samples 100 --out "$W/rel_prev"
+pick rel_prev 'p-p \[um\]|better than nominal|most sensitive'
 
 # paired NAME_A NAME_B: mean of the per-sample difference of two reliability runs with the same draws.
 paired() {
@@ -111,6 +120,9 @@ for s in 2000 3000; do
   run "rel_d_$s" "$bin" reliability "$W/CASE_D/result.json" --samples 400 --seed "$s" --out "$W/nominal_$s"
   run "rel_r_$s" "$bin" reliability "$W/ROBUST/result.json" --samples 400 --seed "$s" --out "$W/robust_$s"
   paired "nominal_$s" "robust_$s"
+  run "rel_p_$s" "$bin" reliability "$W/PREV_D/result.json" --samples 400 --seed "$s" --out "$W/prev_$s"
+  paired "prev_$s" "nominal_$s"
+  paired "prev_$s" "robust_$s"
 done
 
 if slow "Robust design with 16 samples (configs/paper_case_d_robust.toml with [robust] samples = 16)"; then
@@ -121,6 +133,7 @@ if slow "Robust design with 16 samples (configs/paper_case_d_robust.toml with [r
   for s in 2000 3000; do
     run "rel_r16_$s" "$bin" reliability "$W/ROBUST16/result.json" --samples 400 --seed "$s" --out "$W/robust16_$s"
     paired "nominal_$s" "robust16_$s"
+    paired "prev_$s" "robust16_$s"
   done
 fi
 
@@ -200,5 +213,6 @@ cat <<'EOF'
     (1.3 um, 0.5 um with a 5 mm edge radius) and the 60-random-relief check of the curve's peak-to-peak
     (tests of the contact stage); the historical figures the README marks as earlier (the mean-infill
     experiment on seeds 11-20, the sampled optimum before the extremes were located, the earlier
-    16-sample robust runs); the CI time of the first 60 fuzz cases (.ci/run).
+    16-sample robust runs, the default optimum before PREV_D, 1.5071 um, and its figures); the CI time
+    of the first 60 fuzz cases (.ci/run).
 EOF
