@@ -36,6 +36,11 @@ std::optional<double> DelayedProblem::evaluate(std::span<const double> x) const 
     return inner_.evaluate(x);
 }
 
+std::optional<CurveEvaluation> DelayedProblem::evaluate_curve(std::span<const double> x) const {
+    if (extra_ms_ > 0.0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(extra_ms_));
+    return inner_.evaluate_curve(x);
+}
+
 double relative_error(double value, double best_known) {
     if (!std::isfinite(value)) return kInf;
     return (value - best_known) / std::abs(best_known);

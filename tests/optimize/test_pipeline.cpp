@@ -2,6 +2,7 @@
 // polish, on analytic problems with closed-form optima (minimax and smooth), with the shipped defaults.
 #include <catch2/catch.hpp>
 
+#include <gearopt/optimize/benchmark.hpp>
 #include <gearopt/optimize/binary_ga.hpp>
 #include <gearopt/optimize/cmaes.hpp>
 #include <gearopt/optimize/minimax.hpp>
@@ -273,4 +274,18 @@ TEST_CASE("PipelineOptions: the basin-hopping keys are validated", "[input]") {
     bad([](PipelineOptions& o) { o.hop_min_radius = 0.2; });
     bad([](PipelineOptions& o) { o.hop_evaluations = 5; });
     CHECK_NOTHROW(PipelineOptions{}.validate(4));
+}
+
+TEST_CASE("the bench's delayed problem keeps the curve, so the pipeline polishes and hops as without the delay", "[exact]") {
+    const ChebyshevApproximation p(Target::exp_line);
+    const DelayedProblem d(p, 0.01);
+    CHECK(d.has_curve());
+    const std::vector<double> x{1.0, 1.0};
+    const CurveEvaluation a = *p.evaluate_curve(x), b = *d.evaluate_curve(x);
+    CHECK(a.value == b.value);
+    CHECK(a.curve == b.curve);
+    CHECK(d.alternative_designs(x) == p.alternative_designs(x));
+    PipelineOptions o;
+    o.budget = 200;
+    CHECK(run_pipeline(d, o).polish_used == "minimax");
 }

@@ -37,6 +37,12 @@ public:
     [[nodiscard]] Bounds bounds() const override { return inner_.bounds(); }
     [[nodiscard]] std::optional<double> evaluate(std::span<const double> x) const override;
     [[nodiscard]] std::string name() const override { return inner_.name(); }
+    // The inner problem's structure, so the pipeline polishes and hops as it does without the delay.
+    [[nodiscard]] bool has_curve() const override { return inner_.has_curve(); }
+    [[nodiscard]] std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
+    [[nodiscard]] std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override {
+        return inner_.alternative_designs(x);
+    }
 
 private:
     const Problem& inner_;
