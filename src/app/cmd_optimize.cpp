@@ -114,8 +114,8 @@ Command register_optimize(CLI::App& app) {
     auto* sub = app.add_subcommand("optimize", "Optimise tip and root relief (default pipeline, paper's GA or Kriging-prescreened GA)");
     sub->add_option("config", o->config, "case file (TOML) with optional [optimizer], [surrogate], [polish] sections")->required();
     sub->add_option("--strategy", o->strategy,
-                    "pipeline: surrogate GA screening, CMA-ES multi-start and the minimax polish on one exact-evaluation "
-                    "budget; ga: the paper's GA, every string evaluated exactly; surrogate: offspring prescreened by "
+                    "pipeline: CMA-ES, basin hopping from the design's alternatives (peak-to-peak) and the minimax or "
+                    "BOBYQA polish on one exact-evaluation budget (a surrogate GA screening first for other objectives); ga: the paper's GA, every string evaluated exactly; surrogate: offspring prescreened by "
                     "Kriging, only the best evaluated exactly (default: [optimizer] strategy, else pipeline)");
     sub->add_flag("--polish", o->polish_on, "run the local polish (pipeline: minimax or BOBYQA by objective; ga/surrogate: NLopt "
                                             "from the GA champion; default: [optimizer] polish, else on)");

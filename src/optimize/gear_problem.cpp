@@ -69,6 +69,8 @@ struct PathEnd {
     void set_root_length(ReliefParameters& p, double L) const { (p.*root_flank).root_start_roll_deg = (root_sap + L / root_rb) * kDegPerRad; }
     double& tip_mag(ReliefParameters& p) const { return (p.*tip_flank).tip_mag_um; }
     double& root_mag(ReliefParameters& p) const { return (p.*root_flank).root_mag_um; }
+    double tip_mag(const ReliefParameters& p) const { return (p.*tip_flank).tip_mag_um; }
+    double root_mag(const ReliefParameters& p) const { return (p.*root_flank).root_mag_um; }
 };
 }  // namespace
 
@@ -89,16 +91,15 @@ std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::spa
     // Mate transfers: both reliefs of an end onto one gear, magnitude = the sum, length = the larger one's;
     // the emptied relief's start goes back to its end (zero length), the other end stays as it is.
     for (const PathEnd* e : {&recess, &approach}) {
-        ReliefParameters p = x;
-        const double sum = e->tip_mag(p) + e->root_mag(p);
-        const double L = e->tip_mag(p) >= e->root_mag(p) ? e->tip_length(x) : e->root_length(x);
-        if (e->tip_mag(p) > negligible) {  // onto the root
+        const double sum = e->tip_mag(x) + e->root_mag(x);
+        const double L = e->tip_mag(x) >= e->root_mag(x) ? e->tip_length(x) : e->root_length(x);
+        if (e->tip_mag(x) > negligible) {  // onto the root
             ReliefParameters r = x;
             e->tip_mag(r) = 0.0, e->set_tip_length(r, 0.0);
             e->root_mag(r) = sum, e->set_root_length(r, L);
             keep(r);
         }
-        if (e->root_mag(p) > negligible) {  // onto the tip
+        if (e->root_mag(x) > negligible) {  // onto the tip
             ReliefParameters t = x;
             e->root_mag(t) = 0.0, e->set_root_length(t, 0.0);
             e->tip_mag(t) = sum, e->set_tip_length(t, L);
@@ -112,8 +113,8 @@ std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::spa
     constexpr double kLengthFactor = 1.5;
     for (const double f : {kLengthFactor, 1.0 / kLengthFactor}) {
         for (const PathEnd* e : {&recess, &approach}) {
+            if (e->tip_mag(x) + e->root_mag(x) <= negligible) continue;  // no relief at that end
             ReliefParameters p = x;
-            if (e->tip_mag(p) + e->root_mag(p) <= negligible) continue;  // no relief at that end
             e->set_tip_length(p, f * e->tip_length(x));
             e->set_root_length(p, f * e->root_length(x));
             keep(p);

@@ -148,23 +148,22 @@ HopCount basin_hopping(EvaluationRecorder& rec, const PipelineOptions& o, std::s
             alternatives = rec.problem().alternative_designs(rec.best_x());
             std::reverse(alternatives.begin(), alternatives.end());
         }
+        std::vector<double> start;
         if (!alternatives.empty()) {
-            const std::vector<double> z = std::move(alternatives.back());
+            start = std::move(alternatives.back());
             alternatives.pop_back();
-            polish_to(z);
-            ++h.hops, ++h.alternatives;
-            if (rec.best_value() < before) ++h.improved;
-            continue;
+            ++h.alternatives;
+        } else {  // a random perturbation of hop_coordinates coordinates of the best design
+            start = rec.best_x();
+            std::iota(order.begin(), order.end(), std::size_t{0});
+            for (std::size_t k = d - 1; k > 0; --k) std::swap(order[k], order[rng.below(k + 1)]);  // Fisher-Yates
+            for (std::size_t j = 0; j < std::min(o.hop_coordinates, d); ++j) {
+                const std::size_t k = order[j];
+                const double w = b.upper[k] - b.lower[k];
+                start[k] = std::clamp(start[k] + (2.0 * rng.uniform() - 1.0) * o.hop_step * w, b.lower[k], b.upper[k]);
+            }
         }
-        std::vector<double> y = rec.best_x();
-        std::iota(order.begin(), order.end(), std::size_t{0});
-        for (std::size_t k = d - 1; k > 0; --k) std::swap(order[k], order[rng.below(k + 1)]);  // Fisher-Yates
-        for (std::size_t j = 0; j < std::min(o.hop_coordinates, d); ++j) {
-            const std::size_t k = order[j];
-            const double w = b.upper[k] - b.lower[k];
-            y[k] = std::clamp(y[k] + (2.0 * rng.uniform() - 1.0) * o.hop_step * w, b.lower[k], b.upper[k]);
-        }
-        polish_to(y);
+        polish_to(start);
         ++h.hops;
         if (rec.best_value() < before) ++h.improved;
     }

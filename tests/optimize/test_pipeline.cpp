@@ -27,6 +27,14 @@ std::size_t active_extremes(const ChebyshevApproximation& p, const std::vector<d
         if (std::abs(c.curve[k]) >= hi - tol) ++count;
     return count;
 }
+
+/// Two runs of the same seed (e.g. on 1 and 2 threads) gave the same result and the same trace.
+void check_same_run(const PipelineResult& r1, const PipelineResult& r2, const EvaluationRecorder& a, const EvaluationRecorder& b) {
+    CHECK(r1.best_value == r2.best_value);
+    CHECK(r1.best_x == r2.best_x);
+    REQUIRE(a.trace().size() == b.trace().size());
+    for (std::size_t i = 0; i < a.trace().size(); ++i) CHECK(a.trace()[i].value == b.trace()[i].value);
+}
 }  // namespace
 
 TEST_CASE("Chebyshev test problems: the closed-form minimiser has the closed-form value", "[exact]") {
@@ -119,10 +127,7 @@ TEST_CASE("the pipeline is deterministic for any thread count and respects the b
     o.threads = 2;
     const PipelineResult r2 = run_pipeline(b, o);
     CHECK(a.evaluations() <= 600);
-    CHECK(r1.best_value == r2.best_value);
-    CHECK(r1.best_x == r2.best_x);
-    REQUIRE(a.trace().size() == b.trace().size());
-    for (std::size_t i = 0; i < a.trace().size(); ++i) CHECK(a.trace()[i].value == b.trace()[i].value);
+    check_same_run(r1, r2, a, b);
 }
 
 TEST_CASE("distinct_best keeps the best designs at least the separation apart", "[exact]") {
@@ -252,11 +257,8 @@ TEST_CASE("basin hopping is deterministic for any thread count and stays in the 
     CHECK(a.evaluations() <= 500);
     CHECK(r1.evaluations == a.evaluations());
     CHECK(r1.ga_evaluations + r1.global_evaluations + r1.hop_evaluations + r1.polish_evaluations == r1.evaluations);
-    CHECK(r1.best_value == r2.best_value);
-    CHECK(r1.best_x == r2.best_x);
     CHECK(r1.hops == r2.hops);
-    REQUIRE(a.trace().size() == b.trace().size());
-    for (std::size_t i = 0; i < a.trace().size(); ++i) CHECK(a.trace()[i].value == b.trace()[i].value);
+    check_same_run(r1, r2, a, b);
 }
 
 TEST_CASE("PipelineOptions: the basin-hopping keys are validated", "[input]") {

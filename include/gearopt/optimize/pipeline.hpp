@@ -1,14 +1,17 @@
-// gearopt's default optimizer (docs/theory.md, continuous global phase and minimax polish): three phases
-// on one exact-evaluation budget and one recorder (every exact evaluation counts, probes included):
+// gearopt's default optimizer (docs/theory.md §11: continuous global phase, basin hopping and minimax
+// polish): phases on one exact-evaluation budget and one recorder (every exact evaluation counts, probes
+// included):
 //   1. global screening: the surrogate GA (Kriging-prescreened GA operators) for ga_fraction of the
 //      budget; its best distinct designs (mutual scaled distance >= start_separation) become starts;
 //      ga_fraction = 0 skips it (CMA-ES then starts from random means);
 //   2. continuous global phase: CMA-ES with multi-start from those designs, then IPOP restarts from
-//      random means (cmaes.hpp), up to (1 - polish_fraction) of the budget;
-//   3. polish of the best design: the minimax trust-region polish (minimax.hpp) if the problem exposes
-//      its curve (a peak-to-peak), else NLopt BOBYQA (a smooth objective such as the harmonics average,
-//      or a robust statistic); or none. Budget the polish leaves unused goes back to CMA-ES restarts
-//      (the global phase is continued), and the polish runs again on the new best if it moved.
+//      random means (cmaes.hpp), on what the GA and the phases after it (tail_fraction) leave;
+//   3. with basin hopping (hop_fraction > 0; automatic for a problem with a curve): hops from the best
+//      design, its Problem::alternative_designs first, then the fine polish of the best (hop_and_polish);
+//   3'. without it: polish of the best design and the next best distinct ones: the minimax trust-region
+//      polish (minimax.hpp) if the problem exposes its curve (a peak-to-peak), else NLopt BOBYQA (a smooth
+//      objective such as the harmonics average, or a robust statistic); or none. Budget the polish leaves
+//      unused goes back to CMA-ES restarts, and the polish runs again on the new best if it moved.
 // Every value is exact; the result is the best exactly evaluated point.
 #pragma once
 
