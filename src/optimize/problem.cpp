@@ -50,8 +50,6 @@ bool better(const Evaluation& a, const Evaluation& b) {
     return a.ok && a.value < b.value;
 }
 
-unsigned resolve_threads(unsigned threads) { return resolve_thread_count(threads); }
-
 std::string to_string(RunStatus status) {
     switch (status) {
         case RunStatus::not_run: return "not run";

@@ -90,9 +90,6 @@ struct TraceEntry {
     double seconds = 0.0;        ///< wall time since the recorder was created [s]
 };
 
-/// 0 -> std::thread::hardware_concurrency() (at least 1); the same as resolve_thread_count (common/parallel.hpp).
-[[nodiscard]] unsigned resolve_threads(unsigned threads);
-
 class EvaluationRecorder {
 public:
     /// The run clock starts here. `problem` must outlive the recorder.
