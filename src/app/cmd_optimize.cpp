@@ -82,13 +82,20 @@ void print_pipeline_phases(const opt::OptimizeSummary& r) {
     const opt::PipelineResult& pr = *r.pipeline;
     if (pr.ga_evaluations > 0)
         std::fprintf(stderr, "pipeline: surrogate GA %zu evals (best %.6f um)\n", pr.ga_evaluations, pr.ga_best);
-    std::fprintf(stderr, "pipeline: CMA-ES %zu runs, %zu evals (best %.6f um)", pr.cmaes_runs, pr.global_evaluations,
-                 pr.global_best);
-    if (pr.hops > 0)
-        std::fprintf(stderr, "; basin hopping %zu hops (%zu from alternative designs, %zu improved), %zu evals",
-                     pr.hops, pr.hops_alternative, pr.hops_improved, pr.hop_evaluations);
-    std::fprintf(stderr, "; %s polish %zu evals (%s)\n", pr.polish_used.c_str(), pr.polish_evaluations,
-                 pr.polish_stop_reason.c_str());
+    if (pr.cmaes_evaluations > 0)
+        std::fprintf(stderr, "pipeline: CMA-ES %zu runs, %zu evals (best %.6f um)\n", pr.cmaes_runs,
+                     pr.cmaes_evaluations, pr.cmaes_best);
+    const opt::BasinSearchResult& b = pr.basins;
+    if (b.starts > 0) {
+        std::fprintf(stderr, "pipeline: basin search %zu starts, %zu evals, %zu basins (best %.6f um", b.starts,
+                     pr.basin_evaluations, b.basins.size(), pr.basin_best);
+        if (!b.basins.empty())
+            std::fprintf(stderr, ", reached by %zu starts, %zu of them independent", b.basins.front().hits,
+                         b.basins.front().independent_hits);
+        std::fprintf(stderr, "); %s\n", b.stop_reason.c_str());
+    }
+    std::fprintf(stderr, "pipeline: %s polish %zu evals (%s); %.2f s\n", pr.polish_used.c_str(),
+                 pr.polish_evaluations, pr.polish_stop_reason.c_str(), pr.seconds);
 }
 
 int run_optimize(const OptimizeCli& o) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include <gearopt/common/error.hpp>
@@ -323,28 +324,85 @@ void bench_break_even(BenchSummary& s) {
 }
 }  // namespace
 
-BenchSummary run_benchmark(const opt::Problem& problem, const opt::Problem& reference, const BenchOptions& options) {
+std::vector<BenchRun> run_benchmark_runs(const opt::Problem& problem, const BenchOptions& options) {
+    options.validate();
+    std::vector<BenchRun> runs;
+    for (const std::string& m : options.methods.empty() ? benchmark_methods() : options.methods)
+        for (std::uint64_t seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
+            runs.push_back(run_method(problem, m, seed, options.budget, options.settings));
+            if (options.on_run) options.on_run(runs.back());
+        }
+    return runs;
+}
+
+BenchSummary summarize_benchmark(std::vector<BenchRun> runs, const opt::Problem& reference, const BenchOptions& options,
+                                 double eval_seconds) {
     options.validate();
     BenchSummary s;
     s.first_seed = options.first_seed;
     s.seeds = options.seeds;
     s.budget = options.budget;
     s.skipped = skipped_methods();
-    s.eval_seconds = measure_eval_seconds(problem);
-    if (options.on_start) options.on_start(s.eval_seconds);
+    s.eval_seconds = eval_seconds;
     for (const std::string& m : options.methods.empty() ? benchmark_methods() : options.methods) {
         BenchMethodSummary ms;
         ms.name = m;
         for (std::uint64_t seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
-            ms.runs.push_back(run_method(problem, m, seed, options.budget, options.settings));
-            if (options.on_run) options.on_run(ms.runs.back());
+            const auto it = std::find_if(runs.begin(), runs.end(),
+                                         [&](const BenchRun& r) { return r.method == m && r.seed == seed; });
+            if (it == runs.end())
+                throw InputError("gearopt bench: the run of method " + m + " with seed " + std::to_string(seed) +
+                                 " is missing");
+            ms.runs.push_back(std::move(*it));
+            runs.erase(it);
         }
         s.methods.push_back(std::move(ms));
     }
     s.best_known = bench_best_known(s.methods, reference, options);
-    for (auto& m : s.methods) bench_method_statistics(m, s.best_known.value, problem.dimension(), options);
+    for (auto& m : s.methods) bench_method_statistics(m, s.best_known.value, reference.dimension(), options);
     bench_break_even(s);
     return s;
+}
+
+BenchSummary run_benchmark(const opt::Problem& problem, const opt::Problem& reference, const BenchOptions& options) {
+    options.validate();
+    const double eval_seconds = measure_eval_seconds(problem);
+    if (options.on_start) options.on_start(eval_seconds);
+    return summarize_benchmark(run_benchmark_runs(problem, options), reference, options, eval_seconds);
+}
+
+std::vector<PanelProfile> panel_profiles(const std::vector<const BenchSummary*>& pairs, double target,
+                                         const std::vector<std::size_t>& evaluations,
+                                         const std::vector<double>& seconds) {
+    std::vector<PanelProfile> out;
+    if (pairs.empty()) return out;
+    for (std::size_t k = 0; k < pairs.front()->methods.size(); ++k) {
+        PanelProfile p;
+        p.method = pairs.front()->methods[k].name;
+        p.evaluations = evaluations;
+        p.seconds = seconds;
+        p.at_evaluations.assign(evaluations.size(), 0.0);
+        p.at_seconds.assign(seconds.size(), 0.0);
+        for (const BenchSummary* s : pairs) {
+            const BenchMethodSummary& m = s->methods.at(k);
+            if (m.name != p.method) throw std::logic_error("panel_profiles: the pairs ran different methods");
+            for (const BenchRun& r : m.runs) {
+                ++p.runs;
+                for (std::size_t i = 0; i < evaluations.size(); ++i)
+                    if (const auto v = best_at_evaluations(r, evaluations[i]);
+                        v && relative_error(*v, s->best_known.value) <= target)
+                        p.at_evaluations[i] += 1.0;
+                for (std::size_t i = 0; i < seconds.size(); ++i)
+                    if (const auto v = best_at_seconds(r, seconds[i], true);
+                        v && relative_error(*v, s->best_known.value) <= target)
+                        p.at_seconds[i] += 1.0;
+            }
+        }
+        for (double& f : p.at_evaluations) f /= double(p.runs);
+        for (double& f : p.at_seconds) f /= double(p.runs);
+        out.push_back(std::move(p));
+    }
+    return out;
 }
 
 }  // namespace gearopt::bench

@@ -171,6 +171,7 @@ opt::PipelineOptions pipeline_for_run(const BenchSettings& settings, std::uint64
                                       PipelineModifier modify = nullptr) {
     opt::PipelineOptions p = settings.optimize.pipeline;
     p.budget = budget;
+    p.max_seconds = 0.0;  // the benchmark's runs end at their budget (or the confirmation), not at a clock
     p.seed = seed;
     p.threads = settings.threads;
     if (modify) modify(p);
@@ -252,25 +253,25 @@ pagmo::algorithm make_pagmo_cmaes(unsigned gens, unsigned s) {
     return pagmo::algorithm(pagmo::cmaes(gens, -1, -1, -1, -1, 0.3, 0.0, 0.0, false, true, s));
 }
 
-// The peer with the pipeline's polish (same kind, same share of the budget as the pipeline's).
+// The peer with the pipeline's fine polish of the best design (the same share of the budget).
 void run_pagmo_cmaes_polish(BenchMethodCall& c) {
     const opt::PipelineOptions p = pipeline_for_run(c.settings, c.seed, c.budget);
-    const std::size_t reserve = static_cast<std::size_t>(std::round(p.polish_fraction * double(c.budget)));
-    c.recorder.keep_points();  // the polish of several distinct designs picks them from the run
+    const std::size_t reserve =
+        std::min(p.final_evaluations, static_cast<std::size_t>(std::round(p.final_fraction * double(c.budget))));
     run_pagmo(c.recorder, "pagmo-cmaes", make_pagmo_cmaes, c.seed, c.budget - reserve);
-    if (c.recorder.evaluations() < c.budget)
-        (void)opt::polish_designs(c.recorder, p, c.budget - c.recorder.evaluations());
+    if (c.recorder.evaluations() < c.budget) (void)opt::polish_best(c.recorder, p, c.budget - c.recorder.evaluations());
 }
 
-// The peer with the pipeline's basin hopping and final polish on the same share of the budget.
-void run_pagmo_cmaes_hops(BenchMethodCall& c) {
+// The peer as the pipeline's screening phase: pagmo's CMA-ES on 30 % of the budget, then the pipeline's basin
+// search and fine polish on the rest.
+void run_pagmo_cmaes_basins(BenchMethodCall& c) {
     opt::PipelineOptions p = pipeline_for_run(c.settings, c.seed, c.budget);
-    if (p.hop_fraction < 0.0) p.hop_fraction = opt::kAutoHopFraction;
-    const std::size_t reserve =
-        static_cast<std::size_t>(std::round(opt::tail_fraction(p, c.recorder.problem()) * double(c.budget)));
-    run_pagmo(c.recorder, "pagmo-cmaes", make_pagmo_cmaes, c.seed, c.budget - reserve);
-    if (c.recorder.evaluations() < c.budget)
-        (void)opt::hop_and_polish(c.recorder, p, c.budget - c.recorder.evaluations());
+    const auto first = static_cast<std::size_t>(std::round(0.3 * double(c.budget)));
+    run_pagmo(c.recorder, "pagmo-cmaes", make_pagmo_cmaes, c.seed, first);
+    p.budget = c.budget - c.recorder.evaluations();
+    p.ga_fraction = 0.0;
+    p.cmaes_fraction = 0.0;
+    if (p.budget >= 10) (void)opt::run_pipeline(c.recorder, p);
 }
 #endif
 
@@ -290,35 +291,31 @@ std::vector<BenchMethod> make_bench_registry() {
         // The default pipeline and its variants (pipeline.hpp); each differs from "pipeline" in one setting.
         pipeline_method("pipeline", "the default optimizer of gearopt optimize, with the case's [optimizer] settings",
                         nullptr),
-        pipeline_method("pipeline-bobyqa", "pipeline with the BOBYQA polish",
-                        [](opt::PipelineOptions& p) { p.polish = opt::PolishKind::bobyqa; }),
-        pipeline_method("pipeline-nopolish", "pipeline without a polish (the whole budget to CMA-ES)",
-                        [](opt::PipelineOptions& p) { p.polish = opt::PolishKind::none, p.polish_fraction = 0.0; }),
+        pipeline_method("pipeline-full", "pipeline without the early stop (the whole budget, no confirmation rule)",
+                        [](opt::PipelineOptions& p) { p.basins.confirm = 0; }),
+        pipeline_method("pipeline-random", "pipeline whose basin search starts from uniform random points only",
+                        [](opt::PipelineOptions& p) {
+                            p.cmaes_fraction = 0.0, p.basins.initial_designs = false, p.basins.alternatives = false;
+                            p.basins.random_share = 1.0, p.basins.recombination_share = 0.0;
+                            p.basins.exploration_ramp = 0;
+                        }),
+        pipeline_method("pipeline-noinitial", "pipeline without the problem's initial designs (classical reliefs)",
+                        [](opt::PipelineOptions& p) { p.basins.initial_designs = false; }),
+        pipeline_method("pipeline-nocmaes", "pipeline without its short CMA-ES phase before the basin search",
+                        [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.0; }),
+        pipeline_method("pipeline-cmaes", "pipeline with a CMA-ES phase on 30 % of the budget before the basin search",
+                        [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.3; }),
+        pipeline_method("pipeline-prescreen",
+                        "pipeline with a CMA-ES phase on 30 % whose offspring Kriging pre-selects (factor 6)",
+                        [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.3, p.cmaes.prescreen_factor = 6; }),
         pipeline_method("pipeline-ga", "pipeline with a surrogate-GA screening phase on 25 % of the budget",
                         [](opt::PipelineOptions& p) { p.ga_fraction = 0.25; }),
-        pipeline_method("pipeline-noga", "pipeline without the surrogate-GA screening phase",
+        pipeline_method("pipeline-noga", "pipeline without the surrogate-GA screening phase (automatic for a smooth objective)",
                         [](opt::PipelineOptions& p) { p.ga_fraction = 0.0; }),
-        pipeline_method("pipeline-1polish", "pipeline polishing only the best design",
-                        [](opt::PipelineOptions& p) { p.polish_starts = 1; }),
-        pipeline_method("cmaes-ipop", "CMA-ES with IPOP restarts alone (no GA screening, no polish)",
-                        [](opt::PipelineOptions& p) {
-                            p.ga_fraction = 0.0, p.polish = opt::PolishKind::none, p.polish_fraction = 0.0;
-                        }),
-        pipeline_method("pipeline-lambda10", "pipeline with CMA-ES's own population 4 + 3 ln d (the earlier default)",
-                        [](opt::PipelineOptions& p) { p.cmaes.lambda = 0; }),
-        pipeline_method("pipeline-snap", "pipeline with the active-bound probe before each polish (bound_snap 0.1)",
-                        [](opt::PipelineOptions& p) { p.bound_snap = 0.1; }),
-        pipeline_method("pipeline-nohop",
-                        "pipeline without basin hopping: CMA-ES, then the polish of 3 designs (the earlier default)",
-                        [](opt::PipelineOptions& p) { p.hop_fraction = 0.0; }),
-        pipeline_method("pipeline-hops",
-                        "pipeline with basin hopping whatever the objective (automatic: only for a peak-to-peak)",
-                        [](opt::PipelineOptions& p) { p.hop_fraction = opt::kAutoHopFraction; }),
-        pipeline_method("pipeline-randomhops",
-                        "pipeline with random basin hops only (no alternative designs of the problem)",
-                        [](opt::PipelineOptions& p) { p.hop_alternatives = false; }),
-        pipeline_method("pipeline-prescreen", "pipeline with Kriging pre-selection of the CMA-ES offspring (factor 6)",
-                        [](opt::PipelineOptions& p) { p.cmaes.prescreen_factor = 6; }),
+        pipeline_method("pipeline-bobyqa", "pipeline polishing with BOBYQA instead of the minimax trust region",
+                        [](opt::PipelineOptions& p) { p.polish = opt::PolishKind::bobyqa; }),
+        pipeline_method("cmaes-ipop", "CMA-ES with IPOP restarts alone (no basin search, no polish)",
+                        [](opt::PipelineOptions& p) { p.ga_fraction = 0.0, p.polish = opt::PolishKind::none; }),
         ga_method("paper-ga", "the paper's binary GA, every string evaluated exactly", opt::OptimizeStrategy::ga,
                   false),
         ga_method("paper-ga+polish", "the paper's GA, then the NLopt polish on polish_fraction of the budget",
@@ -347,15 +344,15 @@ std::vector<BenchMethod> make_bench_registry() {
     m.push_back(pagmo_method("pagmo-pso", "pagmo2 particle swarm", [](unsigned g, unsigned s) {
         return pagmo::algorithm(pagmo::pso(g, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false, s));
     }));
-    m.push_back({"pagmo-cmaes+polish", "pagmo2 CMA-ES, then the pipeline's polish on its share of the budget",
+    m.push_back({"pagmo-cmaes+polish", "pagmo2 CMA-ES, then the pipeline's fine polish on its share of the budget",
                  run_pagmo_cmaes_polish, ""});
-    m.push_back({"pagmo-cmaes+hops",
-                 "pagmo2 CMA-ES, then the pipeline's basin hopping and final polish on their share of the budget",
-                 run_pagmo_cmaes_hops, ""});
+    m.push_back({"pagmo-cmaes+basins",
+                 "pagmo2 CMA-ES on 30 % of the budget, then the pipeline's basin search and fine polish",
+                 run_pagmo_cmaes_basins, ""});
 #else
     const std::string why = "gearopt was built without pagmo2 (find_package(Pagmo) failed)";
     for (const char* name :
-         {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso", "pagmo-cmaes+polish", "pagmo-cmaes+hops"})
+         {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso", "pagmo-cmaes+polish", "pagmo-cmaes+basins"})
         m.push_back({name, "pagmo2 peer", nullptr, why});
 #endif
     m.push_back({"random-search", "uniform random points in the box", run_random_search, ""});

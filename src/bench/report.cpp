@@ -191,7 +191,7 @@ void bench_method_curves(const BenchMethodSummary& m, std::size_t mi, const Benc
 }
 }  // namespace
 
-void write_bench_plots(const io::OutputDir& out, const BenchSummary& s) {
+void write_bench_plots(const std::filesystem::path& folder, const BenchSummary& s) {
     const std::string seeds = std::to_string(s.seeds);
     io::PlotSpec pe{"Relative error vs exact evaluations: median, band q25-q75 (" + seeds + " seeds)",
                     "exact evaluations",
@@ -221,8 +221,101 @@ void write_bench_plots(const io::OutputDir& out, const BenchSummary& s) {
     t_min = std::max(t_min, 1e-5);
     for (std::size_t mi = 0; mi < s.methods.size(); ++mi)
         bench_method_curves(s.methods[mi], mi, s, t_min, t_max, pe, pt);
-    io::write_plot(out.file("error_vs_evaluations"), pe);
-    io::write_plot(out.file("error_vs_seconds"), pt);
+    io::write_plot(folder / "error_vs_evaluations", pe);
+    io::write_plot(folder / "error_vs_seconds", pt);
+}
+
+}  // namespace gearopt::bench
+
+namespace gearopt::bench {
+
+PanelTables panel_tables(const std::vector<PanelProfile>& profiles) {
+    PanelTables t;
+    if (profiles.empty()) return t;
+    std::ostringstream e, s, csv;
+    e << bench_pad("%-20s", "method");
+    s << bench_pad("%-20s", "method");
+    csv << "method,runs";
+    for (std::size_t n : profiles.front().evaluations) {
+        e << bench_pad(" %9s", std::to_string(n));
+        csv << ",within_at_" << n << "_evals";
+    }
+    for (double x : profiles.front().seconds) {
+        s << bench_pad(" %9s", seconds_label(x) + " s");
+        csv << ",within_at_" << seconds_label(x) << "_s";
+    }
+    e << "\n";
+    s << "\n";
+    csv << "\n";
+    for (const PanelProfile& p : profiles) {
+        e << bench_pad("%-20s", p.method);
+        s << bench_pad("%-20s", p.method);
+        csv << p.method << "," << p.runs;
+        char b[40];
+        for (double f : p.at_evaluations) {
+            std::snprintf(b, sizeof b, " %8.1f%%", 100 * f);
+            e << b;
+            csv << "," << io::num(f, 6);
+        }
+        for (double f : p.at_seconds) {
+            std::snprintf(b, sizeof b, " %8.1f%%", 100 * f);
+            s << b;
+            csv << "," << io::num(f, 6);
+        }
+        e << "\n";
+        s << "\n";
+        csv << "\n";
+    }
+    t.evals = e.str();
+    t.time = s.str();
+    t.csv = csv.str();
+    return t;
+}
+
+std::string panel_pair_table(const std::vector<std::string>& pairs, const std::vector<const BenchSummary*>& summaries) {
+    std::ostringstream o;
+    o << bench_pad("%-20s", "method");
+    for (const auto& p : pairs) o << bench_pad(" %16s", p.substr(0, 16));
+    o << "\n";
+    if (summaries.empty()) return o.str();
+    for (std::size_t k = 0; k < summaries.front()->methods.size(); ++k) {
+        o << bench_pad("%-20s", summaries.front()->methods[k].name);
+        for (const BenchSummary* s : summaries) {
+            const BenchMethodSummary& m = s->methods[k];
+            std::vector<double> e;
+            std::size_t within = 0;
+            for (const BenchRun& r : m.runs) {
+                e.push_back(relative_error(r.best_value, s->best_known.value));
+                within += e.back() <= 0.01;
+            }
+            std::sort(e.begin(), e.end());
+            char b[60];
+            std::snprintf(b, sizeof b, " %8.3g%% %2zu/%-3zu", 100 * e[(e.size() - 1) / 2], within, e.size());
+            o << b;
+        }
+        o << "\n";
+    }
+    return o.str();
+}
+
+void write_panel_plots(const std::filesystem::path& folder, const std::vector<PanelProfile>& profiles, double target,
+                       std::size_t pairs) {
+    const std::string what = "fraction of the pair x seed runs within " + seconds_label(100 * target) +
+                             " % of the best-known (" + std::to_string(pairs) + " pairs)";
+    io::PlotSpec pe{"Panel data profile against exact evaluations", "exact evaluations", what, {}, false, true, false,
+                    "set key outside right\nset yrange [0:1]", 1100, 600};
+    io::PlotSpec pt{"Panel data profile against wall time", "wall time [s]", what, {}, false, true, false,
+                    "set key outside right\nset yrange [0:1]", 1100, 600};
+    for (const PanelProfile& p : profiles) {
+        io::Series se{p.method, {}, {}, "lines"}, st{p.method, {}, {}, "lines"};
+        for (std::size_t i = 0; i < p.evaluations.size(); ++i)
+            se.x.push_back(double(p.evaluations[i])), se.y.push_back(p.at_evaluations[i]);
+        for (std::size_t i = 0; i < p.seconds.size(); ++i) st.x.push_back(p.seconds[i]), st.y.push_back(p.at_seconds[i]);
+        pe.series.push_back(se);
+        pt.series.push_back(st);
+    }
+    io::write_plot(folder / "profile_vs_evaluations", pe);
+    io::write_plot(folder / "profile_vs_seconds", pt);
 }
 
 }  // namespace gearopt::bench

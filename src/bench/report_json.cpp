@@ -110,6 +110,34 @@ nlohmann::json bench_json_object(const BenchSummary& s, const BenchFacts& f) {
     return j;
 }
 
+std::string panel_json_text(const std::vector<std::string>& pairs, const std::vector<const BenchSummary*>& summaries,
+                            const std::vector<BenchFacts>& facts, const std::vector<PanelProfile>& profiles,
+                            double target, const std::string& best_known_file, double wall_s) {
+    nlohmann::json j;
+    j["panel"] = true;
+    j["best_known_file"] = best_known_file;
+    j["target_relative_error"] = target;
+    j["pairs"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        nlohmann::json p = bench_json_object(*summaries[i], facts[i]);
+        p["name"] = pairs[i];
+        j["pairs"].push_back(std::move(p));
+    }
+    j["profiles"] = nlohmann::json::array();
+    for (const PanelProfile& p : profiles) {
+        nlohmann::json q;
+        q["method"] = p.method;
+        q["runs"] = static_cast<long long>(p.runs);
+        q["evaluations"] = p.evaluations;
+        q["fraction_within_at_evaluations"] = p.at_evaluations;
+        q["seconds"] = p.seconds;
+        q["fraction_within_at_seconds"] = p.at_seconds;
+        j["profiles"].push_back(std::move(q));
+    }
+    j["wall_time_s"] = wall_s;
+    return j.dump(2) + "\n";
+}
+
 std::string bench_json_text(const BenchSummary& s, const BenchFacts& f) {
     return bench_json_object(s, f).dump(2) + "\n";
 }

@@ -2,45 +2,28 @@
 // the certification with the curve.
 #include <gearopt/design/gear_optimize.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 #include <gearopt/common/error.hpp>
+#include <gearopt/common/units.hpp>
 
 namespace gearopt::design {
 
 namespace {
-// The problem actually optimised: the nominal STE objective, or its robust or load-range form.
-struct GearTargets {
-    std::shared_ptr<const GearReliefProblem> nominal;
-    std::shared_ptr<const design::RobustReliefProblem> robust;
-    std::shared_ptr<const LoadRangeProblem> load_range;
-    const opt::Problem& target() const {
-        return robust       ? static_cast<const opt::Problem&>(*robust)
-               : load_range ? static_cast<const opt::Problem&>(*load_range)
-                            : *nominal;
-    }
-    std::string objective_name(const GearOptimizeOptions& o) const {
-        return robust       ? "robust_mean_plus_k_std"
-               : load_range ? "load_range_" + to_string(o.load_range->statistic)
-                            : to_string(o.objective);
-    }
-};
+bool same_design(const ReliefDesign& a, const ReliefDesign& b);
 
 /// The problems of `options`' objective for relief shape `shape`.
-GearTargets make_targets(const std::shared_ptr<const contact::MeshModel>& model, ReliefShape shape,
+CaseProblem make_targets(const std::shared_ptr<const contact::MeshModel>& model, ReliefShape shape,
                          const GearOptimizeOptions& options) {
-    GearTargets t;
-    t.nominal = std::make_shared<const GearReliefProblem>(model, shape, options.objective, options.torque_Nmm,
-                                                          options.max_magnitude_um);
-    if (options.robust) t.robust = std::make_shared<const design::RobustReliefProblem>(t.nominal, *options.robust);
-    if (options.load_range) t.load_range = std::make_shared<const LoadRangeProblem>(t.nominal, *options.load_range);
-    return t;
+    return make_case_problem(model, {options.objective, shape, options.max_magnitude_um, options.torque_Nmm,
+                                     options.robust, options.load_range, options.design_space});
 }
 
 /// The case's objective of design `d`, whose exact evaluation is `e`: what objective_value is for the optimum
 /// (the robust statistic on the same error samples, the load-range statistic on the same levels).
-double objective_of_design(const GearTargets& t, const ReliefDesign& d, const contact::SteEvaluation& e) {
+double objective_of_design(const CaseProblem& t, const ReliefDesign& d, const contact::SteEvaluation& e) {
     const std::vector<double> x = t.nominal->parameters(d);
     if (t.robust) {
         const auto v = t.robust->statistics(x);
@@ -70,13 +53,18 @@ void evaluate_reference(const std::shared_ptr<const contact::MeshModel>& model, 
         s.reference_ste = s.baseline_ste;
     }
     // Its own shape: a case's linear relief is a linear design even when the optimiser searches parabolic ones.
-    const GearTargets t = make_targets(model, s.reference_design.shape, options);
+    const CaseProblem t = make_targets(model, s.reference_design.shape, options);
     s.reference_objective_value = objective_of_design(t, s.reference_design, s.reference);
-    const opt::Bounds b = t.nominal->bounds();
-    const std::vector<double> x = t.nominal->parameters(s.reference_design);
-    for (std::size_t i = 0; i < x.size(); ++i)
-        s.reference_in_search_range =
-            s.reference_in_search_range && x[i] >= b.lower[i] - 1e-9 && x[i] <= b.upper[i] + 1e-9;
+    // In the search space: its nearest point there is the reference itself (a few ulps aside).
+    const ReliefDesign back = t.nominal->design(t.nominal->parameters(s.reference_design));
+    const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); };
+    const auto close_flank = [&](const FlankRelief& p, const FlankRelief& q) {
+        return close(p.tip_mag_um, q.tip_mag_um) && close(p.root_mag_um, q.root_mag_um) &&
+               (p.tip_mag_um == 0 || close(p.tip_start_roll, q.tip_start_roll)) &&
+               (p.root_mag_um == 0 || close(p.root_start_roll, q.root_start_roll));
+    };
+    s.reference_in_search_range = close_flank(back.pinion, s.reference_design.pinion) &&
+                                  close_flank(back.gear, s.reference_design.gear);
 }
 
 std::string exact_digits(double v) {
@@ -86,38 +74,60 @@ std::string exact_digits(double v) {
 }
 
 // Step 4: the reported curve and values come from an exact evaluation of the reported design.
-void certify(const GearTargets& t, const contact::MeshModel& model, const PairGeometry& geometry, double torque,
+void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGeometry& geometry, double torque,
              GearOptimizeSummary& s) {
     const opt::OptimizeSummary& r = s.run;
     if (r.status != opt::OptimizeStatus::completed) throw NumericalError(r.message);
-    s.design = t.nominal->design(r.best_x);
+    // The reported design: the search's best with the magnitudes below the resolution set to 0. When that
+    // changes it, the reported figures are its own exact evaluation (and say so); else they must be the run's.
+    s.design = t.nominal->reported_design(r.best_x);
+    const ReliefDesign searched = t.nominal->design(r.best_x);
+    s.resolution_applied = !same_design(s.design, searched);
+    s.search_best_value = r.best_value;
+    const std::vector<double> x = s.resolution_applied ? t.nominal->parameters(s.design) : r.best_x;
     validate_relief(s.design, geometry, "optimum");
     s.eval = model.evaluate(s.design, torque);
     if (!s.eval.ok()) throw NumericalError("the optimum's load sharing did not converge on re-evaluation");
     s.ste = contact::summarize(model, s.eval);
     s.objective_value = t.nominal->objective_of(s.eval);
     if (t.robust) {
-        s.robust_value = t.robust->statistics(r.best_x);
+        s.robust_value = t.robust->statistics(x);
         if (!s.robust_value) throw NumericalError("the robust objective of the optimum failed on re-evaluation");
         s.objective_value = t.robust->objective_of(*s.robust_value);
     }
     if (t.load_range) {
-        s.level_pp = t.load_range->per_level(r.best_x);
+        s.level_pp = t.load_range->per_level(x);
         if (!s.level_pp) throw NumericalError("the load-range objective of the optimum failed on re-evaluation");
         s.objective_value = t.load_range->combine(*s.level_pp);
         s.level_torques_Nmm = t.load_range->torques_Nmm();
     }
-    if (s.objective_value != r.best_value)
+    // Certified: the reported figures are this exact evaluation of the reported design; when it is the search's
+    // best design it must give the run's very value.
+    if (!s.resolution_applied && s.objective_value != r.best_value)
         throw NumericalError("certification failed: re-evaluation gave " + exact_digits(s.objective_value) +
                              " instead of " + exact_digits(r.best_value));
 }
+
+bool same_design(const ReliefDesign& a, const ReliefDesign& b) {
+    auto same = [](const FlankRelief& p, const FlankRelief& q) {
+        return p.tip_start_roll == q.tip_start_roll && p.tip_mag_um == q.tip_mag_um &&
+               p.root_start_roll == q.root_start_roll && p.root_mag_um == q.root_mag_um;
+    };
+    return a.shape == b.shape && same(a.pinion, b.pinion) && same(a.gear, b.gear);
+}
 }  // namespace
+
+void fit_ga_coding(opt::OptimizeOptions& o, const GearReliefProblem& problem, unsigned roll_bits,
+                   unsigned magnitude_bits) {
+    o.ga.bits_per_variable = problem.ga_bits(roll_bits, magnitude_bits);
+    o.ga.string_order = problem.ga_string_order();
+}
 
 GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel>& model, const PairGeometry& geometry,
                                   const GearOptimizeOptions& options) {
     if (!model) throw std::logic_error("optimize_gear: null mesh model (a bug in the caller)");
     const double torque = options.torque_Nmm;
-    const GearTargets t = make_targets(model, options.shape, options);
+    const CaseProblem t = make_targets(model, options.shape, options);
 
     const std::size_t ste_evaluations_before = model->evaluations();
     GearOptimizeSummary s;
@@ -126,18 +136,19 @@ GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel
     if (!s.baseline.ok()) throw NumericalError("the unmodified pair's load sharing did not converge");
     s.baseline_ste = contact::summarize(*model, s.baseline);
     evaluate_reference(model, geometry, options, s);
-    s.objective_name = t.objective_name(options);
+    s.objective_name = t.objective_name();
     if (options.on_start) options.on_start(s.objective_name, s.baseline_ste.peak_to_peak_um);
 
     // 2-3. The optimisation; its own re-evaluation would repeat step 4 without the curve.
     opt::OptimizeOptions o = options.optimize;
     o.certify = false;
+    fit_ga_coding(o, *t.nominal, options.roll_angle_bits, options.magnitude_bits);
     s.seed = o.seed.value_or(o.ga.seed);
     s.run = opt::optimize(t.target(), o);
     certify(t, *model, geometry, torque, s);
     // The budget covers the search; the baseline, the reference (a case's relief, and its robust or load-range
     // statistic) and the certification come on top and are counted as such.
-    const std::size_t per_design = t.robust ? options.robust->samples : t.load_range ? options.load_range->levels : 1;
+    const std::size_t per_design = t.ste_per_design();
     s.search_evaluations = s.run.evaluations;
     s.bookkeeping_evaluations = 2 + (options.reference ? 1 : 0) + (per_design > 1 ? 1 : 0);
     s.exact_evaluations = s.search_evaluations + s.bookkeeping_evaluations;

@@ -7,6 +7,7 @@
 #include <gearopt/geometry/relief_parameters.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -19,21 +20,20 @@ std::string to_string(GearObjective o) { return o == GearObjective::peak_to_peak
 
 GearReliefProblem::GearReliefProblem(std::shared_ptr<const contact::MeshModel> model, ReliefShape shape,
                                      GearObjective objective, double torque_Nmm, double max_magnitude_um)
-    : model_(std::move(model)), shape_(shape), objective_(objective), torque_(torque_Nmm) {
-    require(max_magnitude_um > 0 && max_magnitude_um <= 500, "optimizer", "max_magnitude_um", max_magnitude_um,
-            "the rule: 0 < magnitude <= 500 um");
+    : GearReliefProblem(model, shape, objective, torque_Nmm,
+                        (require(max_magnitude_um > 0 && max_magnitude_um <= 500, "optimizer", "max_magnitude_um",
+                                 max_magnitude_um, "the rule: 0 < magnitude <= 500 um"),
+                         DesignSpace::table1(model->geometry(), max_magnitude_um))) {}
+
+GearReliefProblem::GearReliefProblem(std::shared_ptr<const contact::MeshModel> model, ReliefShape shape,
+                                     GearObjective objective, double torque_Nmm, DesignSpace space)
+    : model_(std::move(model)), shape_(shape), objective_(objective), torque_(torque_Nmm), space_(std::move(space)) {
     require(torque_Nmm > 0 && std::isfinite(torque_Nmm), "optimizer", "pair.torque_Nmm", torque_Nmm,
             "the rule: torque > 0 (unloaded, the STE is only the separation, and its extremes are not located)");
     if (objective_ == GearObjective::harmonics && model_->positions().size() < 15)
         throw input_error("optimizer", "contact.positions", model_->positions().size(),
                           "the rule: the harmonic objective needs at least 15 positions (7 harmonics)");
     if (objective_ == GearObjective::harmonics) dft_ = std::make_shared<const RealDft>(int(model_->positions().size()));
-    const PairGeometry& g = model_->geometry();
-    for (const RollAngles* ra : {&g.roll1, &g.roll2}) {
-        bounds_.lower.insert(bounds_.lower.end(), {ra->pitch * kDegPerRad, 0.0, ra->sap * kDegPerRad, 0.0});
-        bounds_.upper.insert(bounds_.upper.end(),
-                             {ra->tip * kDegPerRad, max_magnitude_um, ra->pitch * kDegPerRad, max_magnitude_um});
-    }
 }
 
 const std::vector<std::string>& GearReliefProblem::parameter_names() {
@@ -44,6 +44,58 @@ const std::vector<std::string>& GearReliefProblem::parameter_names() {
 }
 
 std::vector<unsigned> GearReliefProblem::paper_bits() { return {11, 6, 11, 6, 11, 6, 11, 6}; }
+
+std::vector<std::string> GearReliefProblem::free_parameter_names() const {
+    static const std::vector<std::string> positions{"pinion.tip_length_position", "", "pinion.root_length_position", "",
+                                                    "gear.tip_length_position",   "", "gear.root_length_position",   ""};
+    std::vector<std::string> n;
+    for (std::size_t k : space_.free_indices())
+        n.push_back(space_.limited() && k % 2 == 0 ? positions[k] : parameter_names()[k]);
+    return n;
+}
+
+ReliefDesign GearReliefProblem::reported_design(std::span<const double> x) const {
+    const std::vector<double> f = space_.reported(space_.full(x));
+    ReliefDesign d;
+    d.shape = shape_;
+    d.pinion = {f[0] * kRadPerDeg, f[1], f[2] * kRadPerDeg, f[3]};
+    d.gear = {f[4] * kRadPerDeg, f[5], f[6] * kRadPerDeg, f[7]};
+    return d;
+}
+
+std::vector<unsigned> GearReliefProblem::ga_bits(unsigned roll_bits, unsigned magnitude_bits) const {
+    std::vector<unsigned> b;
+    for (std::size_t k : space_.free_indices()) b.push_back(k % 2 == 0 ? roll_bits : magnitude_bits);
+    return b;
+}
+
+std::vector<std::size_t> GearReliefProblem::ga_string_order() const {
+    // The paper's order of the full vector, restricted to the free parameters (their positions in x).
+    const std::vector<std::size_t>& f = space_.free_indices();
+    std::vector<std::size_t> order;
+    for (std::size_t k : paper_string_order()) {
+        const auto it = std::find(f.begin(), f.end(), k);
+        if (it != f.end()) order.push_back(static_cast<std::size_t>(it - f.begin()));
+    }
+    return order;
+}
+
+std::vector<double> GearReliefProblem::canonical(std::span<const double> x) const {
+    std::vector<double> f = space_.full(x);
+    const opt::Bounds& b = space_.full_bounds();
+    const double ends[4] = {model_->geometry().roll1.tip, model_->geometry().roll1.sap, model_->geometry().roll2.tip,
+                            model_->geometry().roll2.sap};
+    for (std::size_t r = 0; r < 4; ++r)
+        if (f[2 * r + 1] <= 0.0) f[2 * r] = std::clamp(ends[r] * kDegPerRad, b.lower[2 * r], b.upper[2 * r]);
+    return space_.free(f);
+}
+
+std::vector<int> GearReliefProblem::parameter_groups() const {
+    static constexpr int kGroups[8] = {1, 1, 0, 0, 0, 0, 1, 1};
+    std::vector<int> g;
+    for (std::size_t k : space_.free_indices()) g.push_back(kGroups[k]);
+    return g;
+}
 
 std::vector<std::size_t> GearReliefProblem::paper_string_order() {
     // Correlated groups act at the same end of the path of contact: the pinion tip with the gear root
@@ -83,8 +135,9 @@ struct PathEnd {
 }  // namespace
 
 std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::span<const double> xv) const {
-    const ReliefParameters x = from_design_vector(xv);
-    const ReliefParameters lo = from_design_vector(bounds_.lower), hi = from_design_vector(bounds_.upper);
+    const opt::Bounds& fb = space_.full_bounds();
+    const ReliefParameters x = from_design_vector(space_.full(xv));
+    const ReliefParameters lo = from_design_vector(fb.lower), hi = from_design_vector(fb.upper);
     const PairGeometry& g = model_->geometry();
     const PathEnd recess{
         &ReliefParameters::pinion, &ReliefParameters::gear, g.pinion.rb, g.roll1.tip, g.gear.rb, g.roll2.sap};
@@ -93,10 +146,12 @@ std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::spa
     // A magnitude below 1 % of its range counts as no relief: a transfer of it would be x itself.
     const double negligible = 0.01 * (hi.pinion.tip_mag_um - lo.pinion.tip_mag_um);
     std::vector<std::vector<double>> out;
+    const std::vector<double> here = space_.free(to_design_vector(x));
     auto keep = [&](const ReliefParameters& p) {
         std::vector<double> y = to_design_vector(p);
-        for (std::size_t k = 0; k < y.size(); ++k) y[k] = std::clamp(y[k], bounds_.lower[k], bounds_.upper[k]);
-        out.push_back(std::move(y));
+        for (std::size_t k = 0; k < y.size(); ++k) y[k] = std::clamp(y[k], fb.lower[k], fb.upper[k]);
+        std::vector<double> f = space_.free(y);
+        if (f != here) out.push_back(std::move(f));  // a move that a fixed parameter undoes is no alternative
     };
     // Mate transfers: both reliefs of an end onto one gear, magnitude = the sum, length = the larger one's;
     // the emptied relief's start goes back to its end (zero length), the other end stays as it is.
@@ -130,25 +185,92 @@ std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::spa
             keep(p);
         }
     }
+    // The two reliefs of an end swapped (each one's length and magnitude onto the other gear): the same
+    // separation along the path, a different contact beyond it. And a single relief split into two, a
+    // longer one of half the magnitude on its gear and a shorter one of half on the mate (a two-slope
+    // separation, which approximates a curved relief: the basins the single reliefs do not reach).
+    for (const PathEnd* e : {&recess, &approach}) {
+        const double ct = e->tip_mag(x), cr = e->root_mag(x);
+        if (ct <= negligible && cr <= negligible) continue;
+        if (ct > negligible && cr > negligible) {
+            ReliefParameters p = x;
+            e->tip_mag(p) = cr, e->root_mag(p) = ct;
+            e->set_tip_length(p, e->root_length(x));
+            e->set_root_length(p, e->tip_length(x));
+            keep(p);
+            continue;
+        }
+        const double c = ct + cr, L = ct > cr ? e->tip_length(x) : e->root_length(x);
+        for (const bool long_on_tip : {true, false}) {
+            ReliefParameters p = x;
+            e->tip_mag(p) = 0.5 * c, e->root_mag(p) = 0.5 * c;
+            e->set_tip_length(p, long_on_tip ? kLengthFactor * L : L / kLengthFactor);
+            e->set_root_length(p, long_on_tip ? L / kLengthFactor : kLengthFactor * L);
+            keep(p);
+        }
+    }
     return out;
 }
 
-ReliefDesign GearReliefProblem::design(std::span<const double> x) const {
-    if (x.size() != 8)
-        throw InputError("GearReliefProblem: a design has 8 parameters, got " + std::to_string(x.size()));
+std::vector<std::vector<double>> GearReliefProblem::initial_designs() const {
+    const PairGeometry& g = model_->geometry();
+    const PathEnd recess{
+        &ReliefParameters::pinion, &ReliefParameters::gear, g.pinion.rb, g.roll1.tip, g.gear.rb, g.roll2.sap};
+    const PathEnd approach{
+        &ReliefParameters::gear, &ReliefParameters::pinion, g.gear.rb, g.roll2.tip, g.pinion.rb, g.roll1.sap};
+    // The double-contact zone at each end on the line of action: A..B at approach, D..E at recess.
+    const double zone_approach = std::max(g.B - g.A, 0.0), zone_recess = std::max(g.E - g.D, 0.0);
+    const double delta = nominal_load(g, torque_).deflection_um;
+    const opt::Bounds& fb = space_.full_bounds();
+    const ReliefParameters lo = from_design_vector(fb.lower);
+    // One end's relief: kind 0 tip long, 1 root long, 2 tip short, 3 root short, 4 tip long + root short,
+    // 5 root long + tip short (half the magnitude each).
+    auto set_end = [&](ReliefParameters& p, const PathEnd& e, double zone, int kind, double c) {
+        const double tip_L = kind == 0 || kind == 4 ? zone : kind == 2 || kind == 5 ? 0.5 * zone : 0.0;
+        const double root_L = kind == 1 || kind == 5 ? zone : kind == 3 || kind == 4 ? 0.5 * zone : 0.0;
+        const double share = kind >= 4 ? 0.5 : 1.0;
+        e.set_tip_length(p, tip_L);
+        e.set_root_length(p, root_L);
+        e.tip_mag(p) = tip_L > 0 ? share * c : 0.0;
+        e.root_mag(p) = root_L > 0 ? share * c : 0.0;
+    };
+    std::vector<std::vector<double>> out;
+    auto add = [&](int kind_approach, int kind_recess, double factor) {
+        ReliefParameters p = lo;
+        const double c = std::min(factor * delta, fb.upper[1]);
+        set_end(p, approach, zone_approach, kind_approach, c);
+        set_end(p, recess, zone_recess, kind_recess, c);
+        std::vector<double> y = to_design_vector(p);
+        for (std::size_t k = 0; k < y.size(); ++k) y[k] = std::clamp(y[k], fb.lower[k], fb.upper[k]);
+        out.push_back(space_.free(y));
+    };
+    for (const double f : {1.0, 0.6, 1.5})
+        for (int k = 0; k < 6; ++k) add(k, k, f);
+    for (int a = 0; a < 6; ++a)
+        for (int r = 0; r < 6; ++r)
+            if (a != r) add(a, r, 1.0);
+    if (const char* e = std::getenv("BS_NINIT")) out.resize(std::min<std::size_t>(out.size(), std::atoi(e)));
+    return out;
+}
+
+namespace {
+ReliefDesign design_of(std::span<const double> x, ReliefShape shape) {
     ReliefDesign d;
-    d.shape = shape_;
+    d.shape = shape;
     // The same degree-to-radian product as the config reader, so a result file reproduces exactly.
     d.pinion = {x[0] * kRadPerDeg, x[1], x[2] * kRadPerDeg, x[3]};
     d.gear = {x[4] * kRadPerDeg, x[5], x[6] * kRadPerDeg, x[7]};
     return d;
 }
+}  // namespace
+
+ReliefDesign GearReliefProblem::design(std::span<const double> x) const { return design_of(space_.full(x), shape_); }
 
 std::vector<double> GearReliefProblem::parameters(const ReliefDesign& d) const {
-    return {d.pinion.tip_start_roll * kDegPerRad,  d.pinion.tip_mag_um,
-            d.pinion.root_start_roll * kDegPerRad, d.pinion.root_mag_um,
-            d.gear.tip_start_roll * kDegPerRad,    d.gear.tip_mag_um,
-            d.gear.root_start_roll * kDegPerRad,   d.gear.root_mag_um};
+    return space_.free(std::vector<double>{d.pinion.tip_start_roll * kDegPerRad, d.pinion.tip_mag_um,
+                                           d.pinion.root_start_roll * kDegPerRad, d.pinion.root_mag_um,
+                                           d.gear.tip_start_roll * kDegPerRad, d.gear.tip_mag_um,
+                                           d.gear.root_start_roll * kDegPerRad, d.gear.root_mag_um});
 }
 
 double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
@@ -165,9 +287,15 @@ double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
 }
 
 std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) const {
+    return evaluate_full(space_.full(x));
+}
+
+std::optional<double> GearReliefProblem::evaluate_full(std::span<const double> full_design) const {
+    if (full_design.size() != 8)
+        throw InputError("GearReliefProblem: a full design has 8 parameters, got " + std::to_string(full_design.size()));
     contact::EvaluateOptions options;
     options.locate_extrema = objective_ == GearObjective::peak_to_peak;  // the harmonics need the samples only
-    const contact::SteEvaluation e = model_->evaluate(design(x), torque_, options);
+    const contact::SteEvaluation e = model_->evaluate(design_of(full_design, shape_), torque_, options);
     if (!e.ok()) return std::nullopt;
     const double v = objective_of(e);
     if (!std::isfinite(v)) return std::nullopt;

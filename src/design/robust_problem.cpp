@@ -27,15 +27,13 @@ RobustReliefProblem::RobustReliefProblem(std::shared_ptr<const design::GearRelie
 }
 
 std::optional<RobustValue> RobustReliefProblem::statistics(std::span<const double> x) const {
-    if (x.size() != 8)
-        throw InputError("RobustReliefProblem: a design has 8 parameters, got " + std::to_string(x.size()));
-    const ReliefParameters nominal = from_design_vector(x);
+    const ReliefParameters nominal = from_design_vector(nominal_->full(x));
     const PairGeometry& g = nominal_->model().geometry();
     std::vector<double> pp;
     pp.reserve(errors_.size());
     for (const auto& e : errors_) {
         const PerturbedParameters p = perturb(nominal, e, g);
-        const std::optional<double> v = nominal_->evaluate(to_design_vector(p.relief));
+        const std::optional<double> v = nominal_->evaluate_full(to_design_vector(p.relief));
         if (!v) return std::nullopt;
         pp.push_back(*v);
     }

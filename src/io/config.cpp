@@ -463,7 +463,7 @@ void check_span(const GearInput& in, const GearGeometry& g, const std::string& p
 const std::vector<std::string>& known_sections() {
     static const std::vector<std::string> s{"case",   "pair",     "pinion",    "gear",      "relief",
                                             "fem",    "contact",  "optimizer", "surrogate", "polish",
-                                            "robust", "dynamics", "load_range"};
+                                            "robust", "dynamics", "load_range", "design_space"};
     return s;
 }
 
@@ -500,7 +500,7 @@ Case load_case(const std::string& path) {
             problems.add(violation(path, key, v.is_table() ? "(a table)" : "(a value)",
                                    "the rule: unknown section (" + (near ? "did you mean [" + *near + "]? " : "") +
                                        "known: case, pair, pinion, gear, relief, fem, contact, optimizer, "
-                                       "surrogate, polish, robust, dynamics, load_range)"));
+                                       "surrogate, polish, robust, dynamics, load_range, design_space)"));
         }
     }
     if (auto t = root.optional_table("case")) {
@@ -554,6 +554,7 @@ void validate_stage_sections(const CaseConfig& config, Problems* problems) {
     // Every reader checks its keys (unknown, type, range, cross-checks); the values are discarded here.
     collect(problems, [&] { (void)read_evaluator_settings(config, problems); });
     collect(problems, [&] { (void)read_optimize_settings(config, problems); });
+    collect(problems, [&] { (void)read_design_space(config, problems); });
     collect(problems, [&] { (void)read_dynamics_settings(config, problems); });
 }
 

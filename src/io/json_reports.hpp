@@ -59,6 +59,9 @@ nlohmann::json to_json(const dyn::DynamicsSummary& s, const std::string& config,
 nlohmann::json reliability_json(const reliability::ReliabilitySummary& s, const ReliabilityInput& input);
 
 /// result.json of gearopt optimize (contract "optimize").
+/// The basin report of a pipeline run (the "basins" object of result.json).
+nlohmann::json basin_report_json(const opt::BasinSearchResult& b);
+
 nlohmann::json optimize_result_json(const design::GearOptimizeSummary& s, const design::GearOptimizeOptions& o,
                                     const OptimizeRunFacts& f, const Case& cs);
 

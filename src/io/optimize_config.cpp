@@ -30,23 +30,23 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     p.budget = static_cast<std::size_t>(r.integer_or(
         "budget", static_cast<long long>(p.budget), [](long long v) { return v >= 10 && v <= 10000000; },
         "10 <= budget <= 1e7"));
+    p.max_seconds = r.number_or(
+        "max_seconds", p.max_seconds, [](double v) { return v >= 0 && v <= 1e6; },
+        "0 (no time limit) <= max_seconds <= 1e6");
     p.ga_fraction = r.number_or(
         "ga_fraction", p.ga_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
         "ga_fraction = -1 (automatic) or 0 <= ga_fraction <= 0.9");
-    p.starts = static_cast<std::size_t>(r.integer_or(
-        "starts", static_cast<long long>(p.starts), [](long long v) { return v >= 0 && v <= 1000; },
-        "0 <= starts <= 1000"));
-    p.start_separation = r.number_or(
-        "start_separation", p.start_separation, [](double v) { return v >= 0 && v <= 3; },
-        "0 <= start_separation <= 3 (scaled units)");
-    p.polish_starts = static_cast<std::size_t>(r.integer_or(
-        "polish_starts", static_cast<long long>(p.polish_starts), [](long long v) { return v >= 1 && v <= 100; },
-        "1 <= polish_starts <= 100"));
-    p.bound_snap = r.number_or(
-        "bound_snap", p.bound_snap, [](double v) { return v >= 0 && v < 0.5; }, "0 <= bound_snap < 0.5 (scaled units)");
-    p.polish_fraction = r.number_or(
-        "polish_fraction", p.polish_fraction, [](double v) { return v >= 0 && v <= 0.9; },
-        "0 <= polish_fraction <= 0.9");
+    p.cmaes_fraction = r.number_or(
+        "cmaes_fraction", p.cmaes_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
+        "cmaes_fraction = -1 (automatic) or 0 <= cmaes_fraction <= 0.9");
+    p.cmaes_evaluations = static_cast<std::size_t>(r.integer_or(
+        "cmaes_evaluations", static_cast<long long>(p.cmaes_evaluations),
+        [](long long v) { return v >= 0 && v <= 10000000; }, "0 <= cmaes_evaluations <= 1e7"));
+    p.basins.exploration_ramp = static_cast<std::size_t>(r.integer_or(
+        "exploration_ramp", static_cast<long long>(p.basins.exploration_ramp),
+        [](long long v) { return v >= 0 && v <= 100000; }, "0 <= exploration_ramp <= 1e5"));
+    p.final_fraction = r.number_or(
+        "final_fraction", p.final_fraction, [](double v) { return v >= 0 && v <= 0.5; }, "0 <= final_fraction <= 0.5");
     const std::string k =
         r.string_or("polish_method", opt::to_string(p.polish), {"automatic", "minimax", "bobyqa", "none"});
     p.polish = k == "automatic" ? opt::PolishKind::automatic
@@ -57,6 +57,40 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
             "optimizer.polish_method", "\"minimax\"",
             "the rule: the minimax polish needs objective = \"peak_to_peak\"");
     if (!s.optimize.polish) p.polish = opt::PolishKind::none;
+    // The basin search.
+    opt::BasinSearchOptions& b = p.basins;
+    b.start_evaluations = static_cast<std::size_t>(r.integer_or(
+        "start_evaluations", static_cast<long long>(b.start_evaluations),
+        [](long long v) { return v >= 20 && v <= 100000; }, "20 <= start_evaluations <= 1e5"));
+    b.coarse_radius = r.number_or(
+        "coarse_radius", b.coarse_radius, [](double v) { return v > 0 && v < 0.05; },
+        "0 < coarse_radius < 0.05 (scaled units)");
+    b.random_share = r.number_or(
+        "random_share", b.random_share, [](double v) { return v >= 0 && v <= 1; }, "0 <= random_share <= 1");
+    b.recombination_share = r.number_or(
+        "recombination_share", b.recombination_share, [](double v) { return v >= 0 && v <= 1; },
+        "0 <= recombination_share <= 1");
+    b.alternative_share = r.number_or(
+        "alternative_share", b.alternative_share, [](double v) { return v >= 0 && v <= 1; },
+        "0 <= alternative_share <= 1");
+    b.perturb_step = r.number_or(
+        "perturb_step", b.perturb_step, [](double v) { return v > 0 && v <= 1; }, "0 < perturb_step <= 1 (scaled units)");
+    b.perturb_coordinates = static_cast<std::size_t>(r.integer_or(
+        "perturb_coordinates", static_cast<long long>(b.perturb_coordinates),
+        [](long long v) { return v >= 1 && v <= 8; }, "1 <= perturb_coordinates <= 8"));
+    b.elite = static_cast<std::size_t>(r.integer_or(
+        "elite", static_cast<long long>(b.elite), [](long long v) { return v >= 1 && v <= 100; }, "1 <= elite <= 100"));
+    b.basin_radius = r.number_or(
+        "basin_radius", b.basin_radius, [](double v) { return v > 0 && v < 0.5; }, "0 < basin_radius < 0.5 (scaled)");
+    b.confirm = static_cast<std::size_t>(r.integer_or(
+        "confirm", static_cast<long long>(b.confirm), [](long long v) { return v >= 0 && v <= 1000; },
+        "0 (never stop early) <= confirm <= 1000"));
+    b.stall_starts = static_cast<std::size_t>(r.integer_or(
+        "stall_starts", static_cast<long long>(b.stall_starts), [](long long v) { return v >= 1 && v <= 100000; },
+        "1 <= stall_starts <= 1e5"));
+    b.initial_designs = r.boolean_or("initial_designs", b.initial_designs);
+    b.alternatives = r.boolean_or("alternatives", b.alternatives);
+    // The optional CMA-ES phase.
     p.cmaes.sigma0 = r.number_or(
         "sigma0", p.cmaes.sigma0, [](double v) { return v > 0 && v <= 1; }, "0 < sigma0 <= 1 (scaled units)");
     p.cmaes.sigma_start = r.number_or(
@@ -76,22 +110,7 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     p.cmaes.prescreen_points = static_cast<std::size_t>(r.integer_or(
         "prescreen_points", static_cast<long long>(p.cmaes.prescreen_points),
         [](long long v) { return v >= 10 && v <= 1000; }, "10 <= prescreen_points <= 1000"));
-    p.hop_fraction = r.number_or(
-        "hop_fraction", p.hop_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
-        "hop_fraction = -1 (automatic) or 0 <= hop_fraction <= 0.9");
-    p.final_fraction = r.number_or(
-        "final_fraction", p.final_fraction, [](double v) { return v >= 0 && v <= 0.5; }, "0 <= final_fraction <= 0.5");
-    p.hop_step = r.number_or(
-        "hop_step", p.hop_step, [](double v) { return v > 0 && v <= 1; }, "0 < hop_step <= 1 (scaled units)");
-    p.hop_coordinates = static_cast<std::size_t>(r.integer_or(
-        "hop_coordinates", static_cast<long long>(p.hop_coordinates), [](long long v) { return v >= 1 && v <= 8; },
-        "1 <= hop_coordinates <= 8"));
-    p.hop_min_radius = r.number_or(
-        "hop_min_radius", p.hop_min_radius, [](double v) { return v > 0 && v < 0.5; },
-        "0 < hop_min_radius < 0.5 (scaled units)");
-    p.hop_evaluations = static_cast<std::size_t>(r.integer_or(
-        "hop_evaluations", static_cast<long long>(p.hop_evaluations),
-        [](long long v) { return v >= 20 && v <= 100000; }, "20 <= hop_evaluations <= 1e5"));
+    // The polish.
     p.minimax.initial_radius = r.number_or(
         "trust_radius", p.minimax.initial_radius, [](double v) { return v > 1e-6 && v <= 0.5; },
         "1e-6 < trust_radius <= 0.5 (scaled units)");
@@ -257,6 +276,53 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config, Problems* prob
     return s;
 }
 
+namespace {
+/// One relief's KEY_magnitude_um / KEY_length_mm: a number (fixed) or [lo, hi] (a range).
+void read_relief_range(TableReader& r, const std::string& relief, design::ReliefRangeSettings& s) {
+    s.allowed = r.boolean_or(relief, s.allowed);
+    for (const bool magnitude : {true, false}) {
+        const std::string key = relief + (magnitude ? "_magnitude_um" : "_length_mm");
+        auto& range = magnitude ? s.magnitude_um : s.length_mm;
+        auto& fixed = magnitude ? s.fixed_magnitude_um : s.fixed_length_mm;
+        if (r.holds_array(key)) {
+            const auto a = r.optional_number_array(key, [](double v) { return v >= 0; }, "every value >= 0");
+            if (!a) continue;
+            if (a->size() != 2 || !((*a)[0] < (*a)[1]))
+                r.problem(violation(r.file(), r.key_path(key), a->size() == 2 ? (*a)[1] : double(a->size()),
+                                    "the rule: [lo, hi] with lo < hi (or one number: a fixed value)"));
+            else
+                range = std::array<double, 2>{(*a)[0], (*a)[1]};
+        } else {
+            fixed = r.optional_number(key, [](double v) { return v >= 0; }, "a value >= 0 (or [lo, hi])");
+        }
+    }
+}
+}  // namespace
+
+design::DesignSpaceSettings read_design_space(const CaseConfig& config, Problems* problems) {
+    design::DesignSpaceSettings s;
+    const toml::table* t = document_of(config)["design_space"].as_table();
+    if (!t) return s;
+    TableReader r(config.path, *t, "design_space", problems);
+    s.manufacturing_limits = r.boolean_or("manufacturing_limits", s.manufacturing_limits);
+    s.min_length_mm = r.optional_number("min_length_mm", [](double v) { return v >= 0; }, "min_length_mm >= 0");
+    s.max_slope_um_per_mm = r.number_or(
+        "max_slope_um_per_mm", s.max_slope_um_per_mm, [](double v) { return v > 0; }, "max_slope_um_per_mm > 0");
+    s.magnitude_resolution_um = r.number_or(
+        "magnitude_resolution_um", s.magnitude_resolution_um, [](double v) { return v >= 0 && v <= 10; },
+        "0 <= magnitude_resolution_um <= 10");
+    const char* gears[2] = {"pinion", "gear"};
+    for (std::size_t g = 0; g < 2; ++g)
+        if (auto sub = r.optional_table(gears[g])) {
+            read_relief_range(*sub, "tip", s.reliefs[2 * g]);
+            read_relief_range(*sub, "root", s.reliefs[2 * g + 1]);
+            sub->finish();
+        }
+    r.finish();
+    collect(problems, [&] { s.validate(config.path); });
+    return s;
+}
+
 design::GearOptimizeOptions read_gear_optimize_options(const CaseConfig& config) {
     const OptimizeSettings s = read_optimize_settings(config);
     design::GearOptimizeOptions g;
@@ -264,6 +330,9 @@ design::GearOptimizeOptions read_gear_optimize_options(const CaseConfig& config)
     g.objective = s.objective, g.shape = s.shape, g.max_magnitude_um = s.max_magnitude_um;
     g.robust = s.robust, g.load_range = s.load_range;
     g.torque_Nmm = config.pair.torque_Nmm;
+    g.design_space = read_design_space(config, nullptr);
+    g.roll_angle_bits = s.optimize.ga.bits_per_variable[0];
+    g.magnitude_bits = s.optimize.ga.bits_per_variable[1];
     return g;
 }
 

@@ -1,12 +1,44 @@
 // result.json of gearopt optimize (declared in json_reports.hpp).
 #include "json_reports.hpp"
 
+#include <gearopt/geometry/relief_parameters.hpp>
 #include <gearopt/io/output.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace gearopt::io {
+
+nlohmann::json basin_report_json(const opt::BasinSearchResult& b) {
+    nlohmann::json j;
+    j["found"] = static_cast<long long>(b.basins.size());
+    j["starts"] = static_cast<long long>(b.starts);
+    j["starts_by_kind"] = nlohmann::json::object();
+    for (const opt::StartKind k : {opt::StartKind::initial, opt::StartKind::alternative, opt::StartKind::random,
+                                   opt::StartKind::perturbation, opt::StartKind::recombination})
+        j["starts_by_kind"][opt::to_string(k)] = static_cast<long long>(b.starts_by_kind[static_cast<int>(k)]);
+    j["evaluations"] = static_cast<long long>(b.evaluations);
+    j["stop_reason"] = b.stop_reason;
+    j["converged"] = b.converged;
+    const std::size_t independent = b.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
+                                    b.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+    j["best"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < std::min<std::size_t>(10, b.basins.size()); ++i) {
+        const opt::Basin& x = b.basins[i];
+        j["best"].push_back({{"value_um", x.value},
+                             {"hits", static_cast<long long>(x.hits)},
+                             {"independent_hits", static_cast<long long>(x.independent_hits)},
+                             {"found_by", opt::to_string(x.found_by)},
+                             {"found_at_evaluation", static_cast<long long>(x.found_at)}});
+    }
+    // The confidence figure: the share of the independent starts (initial designs and random points) whose
+    // polish reached the best basin.
+    j["best_basin_share_of_independent_starts"] =
+        b.basins.empty() || independent == 0 ? nlohmann::json(nullptr)
+                                             : nlohmann::json(double(b.basins.front().independent_hits) / double(independent));
+    return j;
+}
 
 nlohmann::json optimize_result_json(const design::GearOptimizeSummary& s, const design::GearOptimizeOptions& o,
                                     const OptimizeRunFacts& f, const Case& cs) {
@@ -70,20 +102,23 @@ nlohmann::json optimize_result_json(const design::GearOptimizeSummary& s, const 
                          {"budget_covers",
                           "search_evaluations; the baseline and the certification of the optimum "
                           "(bookkeeping_evaluations) come on top"},
+                         {"max_seconds", o.optimize.pipeline.max_seconds},
                          {"ga_evaluations", static_cast<long long>(pr.ga_evaluations)},
                          {"ga_best_um", pr.ga_evaluations ? nlohmann::json(pr.ga_best) : nlohmann::json(nullptr)},
                          {"cmaes_runs", static_cast<long long>(pr.cmaes_runs)},
-                         {"global_evaluations", static_cast<long long>(pr.global_evaluations)},
-                         {"global_best_um", pr.global_best},
-                         {"hop_evaluations", static_cast<long long>(pr.hop_evaluations)},
-                         {"hops", static_cast<long long>(pr.hops)},
-                         {"hops_from_alternatives", static_cast<long long>(pr.hops_alternative)},
-                         {"hops_improved", static_cast<long long>(pr.hops_improved)},
-                         {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)}};
+                         {"cmaes_evaluations", static_cast<long long>(pr.cmaes_evaluations)},
+                         {"basin_evaluations", static_cast<long long>(pr.basin_evaluations)},
+                         {"basin_best_um", std::isfinite(pr.basin_best) ? nlohmann::json(pr.basin_best) : nlohmann::json(nullptr)},
+                         {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)},
+                         {"stop_reason", pr.stop_reason}};
+        j["basins"] = basin_report_json(pr.basins);
     }
+    // The certified design's eight parameters (fixed ones included), by name.
     j["parameters"] = nlohmann::json::object();
-    for (size_t i = 0; i < r.best_x.size(); ++i)
-        j["parameters"][design::GearReliefProblem::parameter_names()[i]] = r.best_x[i];
+    {
+        const ReliefParameters p = relief_parameters(s.design);
+        for (const ReliefParameterInfo& q : relief_parameter_list()) j["parameters"][q.name] = q.of(p);
+    }
     j["certified"] = true;
     // The case file as an absolute path (reliability follows it from any folder), and as it was given with
     // the folder it was relative to.

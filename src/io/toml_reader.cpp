@@ -69,6 +69,12 @@ bool TableReader::has(const std::string& key) {
     return table_->contains(key);
 }
 
+bool TableReader::holds_array(const std::string& key) {
+    known_.insert(key);
+    const toml::node* n = table_->get(key);
+    return n && n->is_array();
+}
+
 void report(Problems* problems, const std::string& line) {
     if (!problems) throw InputError(line);
     problems->add(line);

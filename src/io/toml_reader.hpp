@@ -89,6 +89,8 @@ public:
 
     /// Whether the table holds `key` (the key counts as known for the hints of finish()).
     bool has(const std::string& key);
+    /// Whether `key` is present and an array (not consumed).
+    bool holds_array(const std::string& key);
     /// Sub-table reader (required); marks the key as consumed. An empty table when it is missing or not a
     /// table (with a Problems).
     TableReader table(const std::string& key);

@@ -121,13 +121,25 @@ struct State {
     double best = kInf;
     std::vector<double> best_x;
 
-    Evaluation eval(const std::vector<double>& u, CurveEvaluation& curve) {
-        const std::vector<double> x = to_problem(*bounds, u);
-        const Evaluation e = recorder->evaluate_curve(x, curve);
+    void count(const std::vector<double>& x, const Evaluation& e) {
         ++evaluations;
         if (!e.ok) ++failures;
         if (e.ok && e.value < best) best = e.value, best_x = x;
+    }
+    Evaluation eval(const std::vector<double>& u, CurveEvaluation& curve) {
+        const std::vector<double> x = to_problem(*bounds, u);
+        const Evaluation e = recorder->evaluate_curve(x, curve);
+        count(x, e);
         return e;
+    }
+    /// The points `us` (scaled) on `threads` threads; results and curves by index (recorded in that order).
+    std::vector<Evaluation> eval_batch(const std::vector<std::vector<double>>& us, unsigned threads,
+                                       std::vector<CurveEvaluation>& curves) {
+        std::vector<std::vector<double>> xs;
+        for (const auto& u : us) xs.push_back(to_problem(*bounds, u));
+        const std::vector<Evaluation> es = recorder->evaluate_curve_batch(xs, threads, curves);
+        for (std::size_t i = 0; i < xs.size(); ++i) count(xs[i], es[i]);
+        return es;
     }
 };
 }  // namespace
@@ -168,7 +180,7 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
     State st;
     st.recorder = &recorder;
     st.bounds = &b;
-    CurveEvaluation r, probe;
+    CurveEvaluation r;
     Evaluation cur = st.eval(u, r);
     res.start_value = cur.value;
     double radius = options.initial_radius;
@@ -185,15 +197,21 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
             if (st.evaluations + d + 1 > options.max_evaluations) break;  // a gradient and one step
             lm.r = r.curve;
             lm.g.assign(r.curve.size(), std::vector<double>(d, 0.0));
+            // Forward differences into the box (backward at the upper bound), the d probes as one batch.
+            std::vector<std::vector<double>> ups(d, u);
+            std::vector<double> hs(d);
             for (std::size_t i = 0; i < d; ++i) {
-                // Forward difference into the box (backward at the upper bound).
-                const double h = u[i] + options.fd_step <= 1.0 ? options.fd_step : -options.fd_step;
-                std::vector<double> up = u;
-                up[i] += h;
-                if (!st.eval(up, probe).ok) continue;  // derivatives unknown: 0
-                const std::vector<std::ptrdiff_t> m = match(r, probe);
+                hs[i] = u[i] + options.fd_step <= 1.0 ? options.fd_step : -options.fd_step;
+                ups[i][i] += hs[i];
+            }
+            std::vector<CurveEvaluation> probes;
+            const std::vector<Evaluation> pe = st.eval_batch(ups, options.threads, probes);
+            for (std::size_t i = 0; i < d; ++i) {
+                if (!pe[i].ok) continue;  // derivatives unknown: 0
+                const std::vector<std::ptrdiff_t> m = match(r, probes[i]);
                 for (std::size_t k = 0; k < m.size(); ++k)
-                    if (m[k] >= 0) lm.g[k][i] = (probe.curve[static_cast<std::size_t>(m[k])] - r.curve[k]) / h;
+                    if (m[k] >= 0)
+                        lm.g[k][i] = (probes[i].curve[static_cast<std::size_t>(m[k])] - r.curve[k]) / hs[i];
             }
             need_gradient = false;
         }
@@ -214,6 +232,10 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
         if (e.ok && e.value < cur.value) {
             u = un, cur = e, r = std::move(rn);
             need_gradient = true;
+            if (options.stop_when && options.stop_when(to_problem(b, u), cur.value)) {
+                res.stop_reason = "stopped by the caller";
+                break;
+            }
         }
         if (ratio > 0.75 && step > 0.9 * radius)
             radius = std::min(2.0 * radius, 0.5);
@@ -222,7 +244,6 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
     }
     res.evaluations = st.evaluations;
     res.failures = st.failures;
-    res.trace = recorder.trace();
     set_run_best(res, st.best_x, st.best);
     return res;
 }

@@ -179,7 +179,6 @@ PolishResult polish(EvaluationRecorder& recorder, std::span<const double> start,
 
     res.evaluations = ctx.evaluations;
     res.failures = ctx.failures;
-    res.trace = recorder.trace();
     set_run_best(res, ctx.best_x, ctx.best);
     return res;
 }

@@ -85,29 +85,57 @@ void EvaluationRecorder::record(const std::vector<double>& x, const Evaluation& 
 }
 
 std::vector<std::vector<double>> Problem::alternative_designs(std::span<const double>) const { return {}; }
+std::vector<std::vector<double>> Problem::initial_designs() const { return {}; }
+std::vector<int> Problem::parameter_groups() const { return {}; }
+std::vector<double> Problem::canonical(std::span<const double> x) const { return {x.begin(), x.end()}; }
 
 std::optional<CurveEvaluation> Problem::evaluate_curve(std::span<const double> /*x*/) const {
     throw std::logic_error("Problem '" + name() + "' has no curve (has_curve() is false)");
 }
 
-Evaluation EvaluationRecorder::evaluate_curve(std::span<const double> x, CurveEvaluation& curve) {
+namespace {
+// One exact evaluation of the curve, not recorded: a failure (nullopt, non-finite, NumericalError) gives
+// Evaluation::failure() and an empty curve.
+Evaluation evaluate_curve_one(const Problem& problem, std::span<const double> x, CurveEvaluation& curve) {
     Evaluation e = Evaluation::failure();
     curve = CurveEvaluation{};
     try {
-        if (std::optional<CurveEvaluation> c = problem_.evaluate_curve(x);
+        if (std::optional<CurveEvaluation> c = problem.evaluate_curve(x);
             c && std::isfinite(c->value) && !c->curve.empty() &&
             std::all_of(c->curve.begin(), c->curve.end(), [](double v) { return std::isfinite(v); })) {
             require(c->group.size() == c->position.size() && (c->group.empty() || c->group.size() == c->curve.size()),
-                    "Problem '" + problem_.name() + "'", "curve group/position sizes", c->group.size(),
+                    "Problem '" + problem.name() + "'", "curve group/position sizes", c->group.size(),
                     "empty, or one per curve entry");
             e = Evaluation{c->value, true};
             curve = std::move(*c);
         }
     } catch (const NumericalError&) {
         e = Evaluation::failure();
+        curve = CurveEvaluation{};
     }
+    return e;
+}
+}  // namespace
+
+Evaluation EvaluationRecorder::evaluate_curve(std::span<const double> x, CurveEvaluation& curve) {
+    const Evaluation e = evaluate_curve_one(problem_, x, curve);
     record(std::vector<double>(x.begin(), x.end()), e, seconds());
     return e;
+}
+
+std::vector<Evaluation> EvaluationRecorder::evaluate_curve_batch(const std::vector<std::vector<double>>& points,
+                                                                 unsigned threads,
+                                                                 std::vector<CurveEvaluation>& curves) {
+    const std::size_t n = points.size();
+    std::vector<Evaluation> results(n);
+    std::vector<double> finished(n, 0.0);
+    curves.assign(n, CurveEvaluation{});
+    parallel_for(n, threads, [&](std::size_t i) {
+        results[i] = evaluate_curve_one(problem_, points[i], curves[i]);
+        finished[i] = seconds();
+    });
+    for (std::size_t i = 0; i < n; ++i) record(points[i], results[i], finished[i]);
+    return results;
 }
 
 Evaluation EvaluationRecorder::evaluate(std::span<const double> x) {

@@ -86,8 +86,8 @@ void run_pipeline_strategy(EvaluationRecorder& recorder, const OptimizeOptions& 
         return;
     }
     s.status = OptimizeStatus::completed;
-    s.best_x = pr.best_x, s.best_value = pr.best_value, s.before_polish = pr.global_best;
-    s.global_evaluations = pr.ga_evaluations + pr.global_evaluations;
+    s.best_x = pr.best_x, s.best_value = pr.best_value, s.before_polish = pr.basin_best;
+    s.global_evaluations = pr.ga_evaluations + pr.cmaes_evaluations + pr.basin_evaluations;
     s.polish_used = pr.polish_used, s.polish_stop_reason = pr.polish_stop_reason;
     s.polish_evaluations = pr.polish_evaluations;
     s.polished = pr.polish_used != "none";

@@ -133,4 +133,28 @@ double ChebyshevApproximation::distance_to_minimiser(std::span<const double> x) 
     return distance(x, minimiser());
 }
 
+namespace {
+constexpr double kWellA[3] = {0.25, 0.25, 0.25}, kWellS[3] = {0.8, 0.75, 0.85};
+double two_wells_group(std::span<const double> y) {
+    double da = 0.0, ds = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) da += (y[k] - kWellA[k]) * (y[k] - kWellA[k]), ds += (y[k] - kWellS[k]) * (y[k] - kWellS[k]);
+    return std::min(TwoWellsMinimax::kAttractorValue + da / 0.64, ds / 0.04);
+}
+}  // namespace
+
+Bounds TwoWellsMinimax::bounds() const { return box(6, 0.0, 1.0); }
+std::optional<double> TwoWellsMinimax::evaluate(std::span<const double> x) const {
+    check_size(x, 6, "TwoWellsMinimax");
+    return two_wells_group(x.subspan(0, 3)) + two_wells_group(x.subspan(3, 3));
+}
+std::optional<CurveEvaluation> TwoWellsMinimax::evaluate_curve(std::span<const double> x) const {
+    CurveEvaluation c;
+    c.value = *evaluate(x);
+    c.curve = {c.value, 0.0};
+    return c;
+}
+double TwoWellsMinimax::distance_to_minimiser(std::span<const double> x) const {
+    return distance(x, std::vector<double>{kWellS[0], kWellS[1], kWellS[2], kWellS[0], kWellS[1], kWellS[2]});
+}
+
 }  // namespace gearopt::opt

@@ -19,7 +19,7 @@ std::string short_case_d(const test::TempDir& tmp, const std::string& extra_repl
     std::string t = test::read_file(test::source_path("configs/paper_case_d.toml"));
     t = std::regex_replace(t, std::regex("iterations = 100"), "iterations = 12");
     t = std::regex_replace(t, std::regex("max_evaluations = 298"), "max_evaluations = 40");
-    t = std::regex_replace(t, std::regex("budget = 1000"), "budget = 300");
+    t = std::regex_replace(t, std::regex("\\[optimizer\\]"), "[optimizer]\nbudget = 300\nmax_seconds = 0");
     if (!extra_replace_from.empty()) t = std::regex_replace(t, std::regex(extra_replace_from), extra_replace_to);
     t += "\n[fem]\nrefinement = 0.5\n";
     return tmp.write("case_d.toml", t);
@@ -81,11 +81,13 @@ TEST_CASE("invalid optimizer options are refused with field, value and rule", "[
         {"exact_per_generation = 9", "exact_per_generation = 50", "surrogate.exact_per_generation = 50"},
         {"infill = \"lower_confidence_bound\"", "infill = \"ei\"", "surrogate.infill = \"ei\""},
         {"algorithm = \"bobyqa\"", "algorithm = \"cobyla\"", "polish.algorithm = \"cobyla\""},
-        {"budget = 1000", "budget = 5", "optimizer.budget = 5"},
+        {"seed = 1", "seed = 1\nbudget = 5", "optimizer.budget = 5"},
+        {"seed = 1", "seed = 1\nmax_seconds = -2", "optimizer.max_seconds = -2"},
+        {"seed = 1", "seed = 1\nrandom_share = 1.5", "optimizer.random_share = 1.5"},
         {"seed = 1", "seed = 1\npolish_method = \"cobyla\"", "optimizer.polish_method = \"cobyla\""},
         {"seed = 1", "seed = 1\nga_fraction = 0.95", "optimizer.ga_fraction = 0.95"},
         {"seed = 1", "seed = 1\nprescreen_factor = 0", "optimizer.prescreen_factor = 0"},
-        {"seed = 1", "seed = 1\nbound_snap = 0.5", "optimizer.bound_snap = 0.5"},
+        {"seed = 1", "seed = 1\nbound_snap = 0.5", "optimizer.bound_snap"},  // removed with basin hopping: unknown
         {"seed = 1", "seed = 1\nsede = 2", "optimizer.sede"}};
     int k = 0;
     for (const auto& [from, to, expect] : cases) {
@@ -138,8 +140,9 @@ TEST_CASE("optimize: the budget covers the search, the baseline and the certific
     CHECK(r["exact_evaluations"].get<long long>() == search + book);
     // The pipeline's phases add up to the search.
     const auto& p = r["pipeline"];
-    CHECK(p["ga_evaluations"].get<long long>() + p["global_evaluations"].get<long long>() +
-              p["hop_evaluations"].get<long long>() + p["polish_evaluations"].get<long long>() ==
+    CHECK(p["ga_evaluations"].get<long long>() + p["cmaes_evaluations"].get<long long>() +
+              p["basin_evaluations"].get<long long>() + p["polish_evaluations"].get<long long>() ==
           search);
+    CHECK(r["basins"]["evaluations"] == p["basin_evaluations"]);
     CHECK_THAT(out, Contains("exact evaluations: " + std::to_string(search) + " in the search (budget 200) + 2"));
 }

@@ -7,6 +7,8 @@
 
 #include "support/test_support.hpp"
 
+#include <gearopt/design/case_problem.hpp>
+#include <gearopt/design/gear_optimize.hpp>
 #include <gearopt/design/gear_problem.hpp>
 #include <gearopt/geometry/relief.hpp>
 #include <gearopt/io/optimize_config.hpp>
@@ -56,7 +58,8 @@ TEST_CASE("a mate transfer keeps the relief along the path of contact", "[exact]
     // Recess relieved on the pinion tip only, approach on the gear tip only (both roots off at the SAP).
     const std::vector<double> x{31.0, 14.0, b.lower[2], 0.0, 30.0, 12.0, b.lower[6], 0.0};
     const auto alt = p.alternative_designs(x);
-    REQUIRE(alt.size() == 2 + 4);  // two transfers (onto the roots), then long and short at both ends
+    // Two transfers (onto the roots), long and short at both ends, then each end's relief split in two.
+    REQUIRE(alt.size() == 2 + 4 + 4);
     for (const auto& y : alt) CHECK(inside(b, y));
     // Transfer 1: the recess onto the gear's root, the same length from E: the same separation on the path.
     CHECK(alt[0][1] == 0.0);
@@ -71,42 +74,57 @@ TEST_CASE("a mate transfer keeps the relief along the path of contact", "[exact]
     const double L_long = g.pinion.rb * (g.roll1.tip - alt[2][0] * kRadPerDeg);
     CHECK(L_long == Approx(1.5 * L).epsilon(1e-12));
     CHECK(alt[2][1] == x[1]);
+    // The recess relief split: half the magnitude on the pinion tip 1.5 times longer, half on the gear root
+    // 1.5 times shorter; the full magnitude still at E, so the separation at the end of the path is kept.
+    const std::vector<double>& split = alt[6];
+    CHECK(split[1] == 7.0);
+    CHECK(split[7] == 7.0);
+    CHECK(g.pinion.rb * (g.roll1.tip - split[0] * kRadPerDeg) == Approx(1.5 * L).epsilon(1e-12));
+    CHECK(g.gear.rb * (split[6] * kRadPerDeg - g.roll2.sap) == Approx(L / 1.5).epsilon(1e-12));
+    CHECK(separation(p, split, g.E - 1e-9) == Approx(separation(p, x, g.E - 1e-9)).margin(1e-6));
 }
 
 TEST_CASE("mate transfers of an end relieved on both gears add the magnitudes", "[exact]") {
     const design::GearReliefProblem p = coarse_problem();
     const std::vector<double> x{31.0, 10.0, 24.0, 6.0, 30.0, 3.0, 25.0, 4.0};
     const auto alt = p.alternative_designs(x);
-    REQUIRE(alt.size() == 4 + 4);
+    REQUIRE(alt.size() == 4 + 4 + 2);  // transfers, long and short at both ends, then the swap at each end
     CHECK(alt[0][7] == 14.0);  // recess onto the gear root
     CHECK(alt[1][1] == 14.0);  // recess onto the pinion tip
     CHECK(alt[2][3] == 9.0);   // approach onto the pinion root
     CHECK(alt[3][5] == 9.0);   // approach onto the gear tip
     // Not a claim of equal STE: the length is that of the larger relief, so only the larger one's shape stays.
     CHECK(max_separation_difference(p, x, alt[0]) > 0.1);
+    // The swap of an end's two reliefs (each one's length and magnitude onto the other gear) keeps the
+    // separation along the path exactly.
+    CHECK(alt[8][1] == 4.0);
+    CHECK(alt[8][7] == 10.0);
+    CHECK(max_separation_difference(p, x, alt[8]) < 1e-9);
+    CHECK(max_separation_difference(p, x, alt[9]) < 1e-9);
     // No relief at all: nothing to move.
     const opt::Bounds b = p.bounds();
     CHECK(p.alternative_designs(std::vector<double>{b.upper[0], 0.0, b.lower[2], 0.0, b.upper[4], 0.0, b.lower[6], 0.0})
               .empty());
 }
 
-TEST_CASE("the default pipeline reaches the best-known design of paper case D", "[regression]") {
+TEST_CASE("the default pipeline reaches the best-known design of paper case D in 1000 evaluations", "[regression]") {
     const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
-    const io::OptimizeSettings s = io::read_optimize_settings(c.config);
-    const design::GearReliefProblem problem(test::model_of(c, 1.0), s.shape, s.objective, c.config.pair.torque_Nmm,
-                                            s.max_magnitude_um);
-    // Best-known 1.4498180 um: a recorded value, not a proven optimum (README, "Optimizers on the exact
-    // evaluator": found by `pagmo-cmaes` seed 7 with 5000 evaluations in the separate-budget runs `gearopt
-    // bench configs/paper_case_d.toml --seeds 15 --budget B ...` and refined by the bench's BOBYQA, bench.json
-    // best_known_x; none of the 1560 runs of every method there went lower). Seed 1 of the shipped defaults, 1000 exact
-    // evaluations, must end within 1 % of it: 1.44983 um on 2026-12-24 (the INFO of `build/release/gearopt_tests "the
-    // default pipeline reaches the best-known*" -s`). A guard against a change that makes the default optimizer worse.
-    const opt::PipelineResult r = opt::run_pipeline(problem, s.optimize.pipeline, s.optimize.ga, s.optimize.surrogate);
-    INFO("pipeline seed 1: " << r.best_value << " um, " << r.hops << " hops (" << r.hops_alternative
-                             << " from alternatives, " << r.hops_improved << " improved)");
+    const design::GearOptimizeOptions go = io::read_gear_optimize_options(c.config);
+    const design::CaseProblem problem = design::make_case_problem(
+        test::model_of(c, 1.0),
+        {go.objective, go.shape, go.max_magnitude_um, go.torque_Nmm, go.robust, go.load_range, go.design_space});
+    // Best-known 1.44532 um (configs/best_known.toml: a recorded value, not a proven optimum; how it was found is
+    // written there). Seed 1 of the shipped defaults with a budget of 1000 exact evaluations must end within 1 %
+    // of it. A guard against a change that makes the default optimizer worse at small budgets.
+    opt::PipelineOptions po = go.optimize.pipeline;
+    po.budget = 1000;
+    po.max_seconds = 0.0;
+    const opt::PipelineResult r = opt::run_pipeline(problem.target(), po, go.optimize.ga, go.optimize.surrogate);
+    INFO("pipeline seed 1: " << r.best_value << " um, " << r.basins.starts << " starts, " << r.basins.basins.size()
+                             << " basins; " << r.stop_reason);
     CHECK(r.evaluations <= 1000);
-    CHECK(r.best_value <= 1.4498180 * 1.01);
-    CHECK(*problem.evaluate(r.best_x) == r.best_value);
+    CHECK(r.best_value <= 1.44532 * 1.01);
+    CHECK(*problem.target().evaluate(r.best_x) == r.best_value);
 }
 
 }  // namespace gearopt

@@ -48,11 +48,13 @@ TEST_CASE("optimize_gear: the certified optimum of one optimize run, with baseli
     CHECK(r.reduction_vs_reference_percent == r.reduction_percent);
     CHECK(r.ste.peak_to_peak_um < r.baseline_ste.peak_to_peak_um);
 
-    // The very optimize call: the same options on the same problem give the same run.
-    const design::GearReliefProblem problem(model, o.shape, o.objective, o.torque_Nmm, o.max_magnitude_um);
+    // The very optimize call: the same options on the same problem (the case's design space) give the same run.
+    const design::CaseProblem problem = design::make_case_problem(
+        model, {o.objective, o.shape, o.max_magnitude_um, o.torque_Nmm, o.robust, o.load_range, o.design_space});
     opt::OptimizeOptions same = o.optimize;
     same.certify = false;
-    const opt::OptimizeSummary direct = opt::optimize(problem, same);
+    design::fit_ga_coding(same, *problem.nominal, o.roll_angle_bits, o.magnitude_bits);
+    const opt::OptimizeSummary direct = opt::optimize(problem.target(), same);
     CHECK(direct.best_value == r.run.best_value);
     CHECK(direct.best_x == r.run.best_x);
     CHECK(direct.evaluations == r.run.evaluations);

@@ -30,7 +30,7 @@ TEST_CASE("minimax polish improves the surrogate GA champion of case D by >= 0.0
     CHECK(start == Approx(1.5282383613).epsilon(1e-9));
     const opt::PipelineOptions defaults;
     opt::MinimaxPolishOptions m = defaults.minimax;
-    m.max_evaluations = static_cast<std::size_t>(defaults.polish_fraction * double(defaults.budget));
+    m.max_evaluations = 150;  // the share the pipeline gave its polish when the test was written (0.15 of 1000)
     const opt::PolishResult r = opt::minimax_polish(problem, champion, m);
     opt::PolishOptions b = s.optimize.polish_options;
     b.max_evaluations = m.max_evaluations;

@@ -10,6 +10,7 @@
 #include <gearopt/optimize/pipeline.hpp>
 #include <gearopt/optimize/test_problems.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace gearopt::opt;
@@ -81,11 +82,13 @@ TEST_CASE("the default pipeline finds the closed-form minimax optima", "[known-o
         const ChebyshevApproximation p(t);
         const PipelineOptions o;  // the shipped defaults
         const PipelineResult r = run_pipeline(p, o);
-        INFO(p.name() << ": " << r.best_value << ", polish " << r.polish_used << " (" << r.polish_stop_reason << ")");
+        INFO(p.name() << ": " << r.best_value << ", polish " << r.polish_used << " (" << r.polish_stop_reason << "), "
+                      << r.stop_reason);
         REQUIRE(r.status == RunStatus::completed);
         CHECK(r.evaluations <= o.budget);
         CHECK(r.polish_used == "minimax");
         CHECK(r.best_value == Approx(p.minimum_value()).epsilon(1e-6));
+        CHECK(r.basins.converged);  // one basin: confirmed long before the limits
     }
 }
 
@@ -97,7 +100,7 @@ TEST_CASE("the default pipeline finds smooth optima (BOBYQA polish, no curve)", 
          {static_cast<const AnalyticProblem*>(&branin), static_cast<const AnalyticProblem*>(&rosen),
           static_cast<const AnalyticProblem*>(&sphere)}) {
         const PipelineResult r = run_pipeline(*p, PipelineOptions{});
-        INFO(p->name() << ": " << r.best_value << ", polish " << r.polish_used);
+        INFO(p->name() << ": " << r.best_value << ", polish " << r.polish_used << ", " << r.stop_reason);
         CHECK(r.evaluations <= PipelineOptions{}.budget);
         CHECK(r.polish_used == "bobyqa");
         CHECK(r.best_value - p->minimum_value() < 1e-6);
@@ -133,54 +136,6 @@ TEST_CASE("the pipeline is deterministic for any thread count and respects the b
     const PipelineResult r2 = run_pipeline(b, o);
     CHECK(a.evaluations() <= 600);
     check_same_run(r1, r2, a, b);
-}
-
-TEST_CASE("distinct_best keeps the best designs at least the separation apart", "[exact]") {
-    const Bounds b{{0.0, 0.0}, {10.0, 10.0}};
-    const std::vector<std::vector<double>> pts{{1, 1}, {1.2, 1}, {5, 5}, {9, 9}, {5.1, 5}};
-    const std::vector<double> vals{1.0, 0.5, 2.0, 3.0, 1.5};
-    const auto c = distinct_best(pts, vals, b, 3, 0.1);
-    REQUIRE(c.size() == 3);
-    CHECK(c[0] == std::vector<double>{1.2, 1});
-    CHECK(c[1] == std::vector<double>{5.1, 5});
-    CHECK(c[2] == std::vector<double>{9, 9});
-}
-
-TEST_CASE("the pipeline's CMA-ES population is 20 by default, CMA-ES's own default stays 4 + 3 ln d", "[exact]") {
-    CHECK(PipelineOptions{}.cmaes.lambda == 20);
-    CHECK(CmaesOptions{}.lambda == 0);
-    CHECK(PipelineOptions{}.bound_snap == 0.0);  // the active-bound probe is a variant, off by default
-}
-
-namespace {
-// f = x0 + (x1 - 0.5)^2 on [0, 1]^2: the minimum sits on the face x0 = 0.
-class FaceProblem final : public Problem {
-public:
-    std::size_t dimension() const override { return 2; }
-    Bounds bounds() const override { return {{0.0, 0.0}, {1.0, 1.0}}; }
-    std::optional<double> evaluate(std::span<const double> x) const override {
-        return x[0] + (x[1] - 0.5) * (x[1] - 0.5);
-    }
-    std::string name() const override { return "face"; }
-};
-}  // namespace
-
-TEST_CASE("the active-bound probe moves a near-bound coordinate onto the face and counts its evaluations", "[exact]") {
-    const FaceProblem p;
-    EvaluationRecorder rec(p);
-    rec.keep_points();
-    (void)rec.evaluate(std::vector<double>{0.05, 0.7});  // near x0 = 0 (0.05 < 0.1) and not near any x1 bound
-    PipelineOptions o;
-    o.polish = PolishKind::none;
-    o.bound_snap = 0.1;
-    const std::size_t n = polish_designs(rec, o, 10);
-    CHECK(n == 2);  // the start re-evaluated, then x0 = 0 tried
-    CHECK(rec.evaluations() == 3);
-    REQUIRE(rec.has_best());
-    CHECK(rec.best_x() == std::vector<double>{0.0, 0.7});
-    CHECK(rec.best_value() == Approx(0.04).epsilon(1e-12));
-    o.bound_snap = 0.0;  // off: nothing evaluated
-    CHECK(polish_designs(rec, o, 10) == 0);
 }
 
 TEST_CASE("CMA-ES with Kriging pre-selection: budget, sphere minimum, determinism across threads", "[known-optimum]") {
@@ -226,77 +181,131 @@ private:
 };
 }  // namespace
 
-TEST_CASE("basin hopping (the default for curve problems) leaves the local minima a polish stops in",
+TEST_CASE("the basin search leaves the local minima a polish stops in (Rastrigin as a minimax curve)",
           "[known-optimum]") {
     const RastriginCurve p(2);
     const std::vector<double> start{2.1, -1.9};
     const PolishResult alone = minimax_polish(p, start, MinimaxPolishOptions{});
     INFO("polish alone: " << alone.best_value);
     CHECK(alone.best_value > 1.0);  // a local minimum: the polish cannot leave its basin
-    PipelineOptions o;              // shipped defaults: CMA-ES, then basin hopping, then the fine polish
+    const PipelineOptions o;        // shipped defaults
     const PipelineResult r = run_pipeline(p, o);
-    INFO("pipeline: " << r.best_value << " after " << r.hops << " hops (" << r.hops_improved << " improved), "
-                      << r.global_evaluations << " CMA-ES evaluations");
+    INFO("pipeline: " << r.best_value << " after " << r.basins.starts << " starts, " << r.basins.basins.size()
+                      << " basins; " << r.stop_reason);
     REQUIRE(r.status == RunStatus::completed);
     CHECK(r.evaluations <= o.budget);
-    CHECK(r.hops > 0);
     CHECK(r.polish_used == "minimax");
     // The global basin: every other local minimum of Rastrigin is worth 0.99 or more. (Inside it the LP
     // polish converges only linearly: the curve {R, 0} has a double root at the optimum.)
     CHECK(r.best_value < 0.5);
     CHECK(p.analytic().distance_to_minimiser(r.best_x) < 0.01);
-    // The same with hops off: CMA-ES and its polish, on the same budget, as a reference for the gain.
-    o.hop_fraction = 0.0;
-    const PipelineResult off = run_pipeline(p, o);
-    INFO("without hops: " << off.best_value);
-    CHECK(off.hops == 0);
 }
 
-TEST_CASE("basin hopping is deterministic for any thread count and stays in the budget", "[determinism]") {
+TEST_CASE("the default pipeline finds the small best basin of a multi-basin minimax problem", "[known-optimum]") {
+    // The two-wells problem: every start outside two small wells (about 4 % of each group's cube) drains
+    // into the attractor bowls; the global minimum 0 needs both wells, which a polish from a random point
+    // rarely finds together (0.2 % of the box) but a recombination of two basins does.
+    const TwoWellsMinimax p;
+    for (std::uint64_t seed = 1; seed <= 7; ++seed) {
+        PipelineOptions o;  // shipped defaults, but no clock: the test's result must not depend on the load
+        o.max_seconds = 0.0;
+        o.seed = seed;
+        const PipelineResult r = run_pipeline(p, o);
+        INFO("seed " << seed << ": " << r.best_value << " after " << r.evaluations << " evaluations, "
+                     << r.basins.starts << " starts, " << r.basins.basins.size() << " basins; " << r.stop_reason);
+        REQUIRE(r.status == RunStatus::completed);
+        CHECK(r.best_value < 1e-6);  // the next local minimum is worth 0.3
+        CHECK(p.distance_to_minimiser(r.best_x) < 1e-3);
+    }
+}
+
+TEST_CASE("the basin report: basins by value, hits that add up, the best basin confirmed", "[known-optimum]") {
+    const TwoWellsMinimax p;
+    PipelineOptions o;
+    o.max_seconds = 0.0;
+    o.seed = 3;
+    EvaluationRecorder rec(p);
+    const PipelineResult r = run_pipeline(rec, o);
+    const BasinSearchResult& b = r.basins;
+    REQUIRE(b.basins.size() >= 3);
+    std::size_t hits = 0, by_kind = 0;
+    for (std::size_t i = 0; i < b.basins.size(); ++i) {
+        hits += b.basins[i].hits;
+        CHECK(b.basins[i].independent_hits <= b.basins[i].hits);
+        if (i > 0) CHECK(b.basins[i - 1].value <= b.basins[i].value);  // best first
+    }
+    for (std::size_t k : b.starts_by_kind) by_kind += k;
+    CHECK(by_kind == b.starts);
+    CHECK(hits <= b.starts);  // a failed start joins no basin
+    // The values the closed form gives: the global minimum, then one group in its bowl (0.3).
+    CHECK(b.basins[0].value == Approx(0.0).margin(1e-6));
+    const bool has_attractor = std::any_of(b.basins.begin(), b.basins.end(), [](const Basin& x) {
+        return std::abs(x.value - TwoWellsMinimax::kAttractorValue) < 1e-4;
+    });
+    CHECK(has_attractor);
+    CHECK(b.evaluations == r.basin_evaluations);
+    CHECK(r.ga_evaluations + r.cmaes_evaluations + r.basin_evaluations + r.polish_evaluations == r.evaluations);
+    CHECK(r.evaluations == rec.evaluations());
+    if (b.converged) CHECK(b.basins[0].independent_hits >= o.basins.confirm);
+}
+
+TEST_CASE("the basin search is deterministic for any thread count and stays in the budget and the time",
+          "[determinism]") {
     const RastriginCurve p(4);
     PipelineOptions o;
     o.budget = 500;
     o.seed = 11;
+    o.max_seconds = 0.0;
     EvaluationRecorder a(p), b(p);
     const PipelineResult r1 = run_pipeline(a, o);
     o.threads = 2;
     const PipelineResult r2 = run_pipeline(b, o);
-    CHECK(r1.hops > 0);
+    CHECK(r1.basins.starts > 0);
     CHECK(a.evaluations() <= 500);
     CHECK(r1.evaluations == a.evaluations());
-    CHECK(r1.ga_evaluations + r1.global_evaluations + r1.hop_evaluations + r1.polish_evaluations == r1.evaluations);
-    CHECK(r1.hops == r2.hops);
+    CHECK(r1.basins.starts == r2.basins.starts);
     check_same_run(r1, r2, a, b);
+    // A time limit ends the run too, with that reason.
+    o.budget = 10000000;
+    o.max_seconds = 0.05;
+    const PipelineResult t = run_pipeline(p, o);
+    CHECK(t.stop_reason.find("time limit") != std::string::npos);
+    CHECK(t.seconds < 1.0);
 }
 
-TEST_CASE("PipelineOptions: the basin-hopping keys are validated", "[input]") {
+TEST_CASE("PipelineOptions: the keys are validated", "[input]") {
     auto bad = [](auto edit) {
         PipelineOptions o;
         edit(o);
         CHECK_THROWS_AS(o.validate(4), gearopt::InputError);
     };
-    bad([](PipelineOptions& o) { o.hop_fraction = 0.95; });
-    bad([](PipelineOptions& o) { o.hop_fraction = -0.5; });
+    bad([](PipelineOptions& o) { o.cmaes_fraction = 0.95; });
+    bad([](PipelineOptions& o) { o.cmaes_fraction = -0.5; });
     bad([](PipelineOptions& o) { o.final_fraction = 0.6; });
-    bad([](PipelineOptions& o) { o.hop_fraction = 0.6, o.final_fraction = 0.45; });
-    bad([](PipelineOptions& o) { o.hop_step = 0.0; });
-    bad([](PipelineOptions& o) { o.hop_coordinates = 0; });
-    bad([](PipelineOptions& o) { o.hop_min_radius = 0.2; });
-    bad([](PipelineOptions& o) { o.hop_evaluations = 5; });
+    bad([](PipelineOptions& o) { o.cmaes_fraction = 0.6, o.final_fraction = 0.45; });
+    bad([](PipelineOptions& o) { o.max_seconds = -1.0; });
+    bad([](PipelineOptions& o) { o.basins.perturb_step = 0.0; });
+    bad([](PipelineOptions& o) { o.basins.perturb_coordinates = 0; });
+    bad([](PipelineOptions& o) { o.basins.coarse_radius = 0.2; });
+    bad([](PipelineOptions& o) { o.basins.start_evaluations = 5; });
+    bad([](PipelineOptions& o) { o.basins.random_share = 0.9, o.basins.recombination_share = 0.2; });
     CHECK_NOTHROW(PipelineOptions{}.validate(4));
 }
 
-TEST_CASE("the bench's delayed problem keeps the curve, so the pipeline polishes and hops as without the delay",
+TEST_CASE("the bench's delayed problem keeps the curve and the structure, so the pipeline runs as without the delay",
           "[exact]") {
-    const ChebyshevApproximation p(Target::exp_line);
+    const TwoWellsMinimax p;
     const gearopt::bench::DelayedProblem d(p, 0.01);
     CHECK(d.has_curve());
-    const std::vector<double> x{1.0, 1.0};
+    const std::vector<double> x{0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
     const CurveEvaluation a = *p.evaluate_curve(x), b = *d.evaluate_curve(x);
     CHECK(a.value == b.value);
     CHECK(a.curve == b.curve);
     CHECK(d.alternative_designs(x) == p.alternative_designs(x));
+    CHECK(d.initial_designs() == p.initial_designs());
+    CHECK(d.parameter_groups() == p.parameter_groups());
     PipelineOptions o;
     o.budget = 200;
+    o.max_seconds = 0.0;
     CHECK(run_pipeline(d, o).polish_used == "minimax");
 }

@@ -35,8 +35,8 @@ TEST_CASE("polish from the GA champion reaches Branin and Rosenbrock-4 minima", 
         CHECK(p.best_value - br.minimum_value() < 1e-10);  // measured <= 4e-14 in <= 32 evaluations
         CHECK(br.distance_to_minimiser(p.best_x) < 1e-5);
         CHECK(p.evaluations <= 400);
-        CHECK(p.trace.size() == g.evaluations + p.evaluations);
-        CHECK(p.trace.back().best_so_far == p.best_value);
+        CHECK(rec.trace().size() == g.evaluations + p.evaluations);
+        CHECK(rec.trace().back().best_so_far == p.best_value);
 
         const Rosenbrock ro(4);
         const GaResult g4 = run_ga(ro, ga_options(seed));
@@ -143,11 +143,13 @@ TEST_CASE("polish counts failed evaluations and never returns a failed point", "
     PolishOptions po;
     po.max_evaluations = 300;
     po.initial_step = 0.01;
-    const PolishResult p = polish(Holes{}, std::vector<double>{0.5, 0.3}, po);
+    const Holes holes;
+    EvaluationRecorder rec(holes);
+    const PolishResult p = polish(rec, std::vector<double>{0.5, 0.3}, po);
     CHECK(p.status == RunStatus::completed);
     CHECK_FALSE((p.best_x[0] > 0.55 && p.best_x[0] < 0.6));
     CHECK(p.best_value <= p.start_value);
     std::size_t failed = 0;
-    for (const auto& e : p.trace) failed += !e.ok;
+    for (const auto& e : rec.trace()) failed += !e.ok;
     CHECK(p.failures == failed);
 }

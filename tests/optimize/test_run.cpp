@@ -91,7 +91,7 @@ TEST_CASE("optimize: the pipeline strategy is run_pipeline", "[exact]") {
     CHECK(s.best_x == r.best_x);
     CHECK(s.evaluations == r.evaluations);
     CHECK(s.polish_evaluations == r.polish_evaluations);
-    CHECK(s.before_polish == r.global_best);
+    CHECK(s.before_polish == r.basin_best);
 }
 
 TEST_CASE("optimize: a best value the problem does not reproduce fails certification", "[exact]") {

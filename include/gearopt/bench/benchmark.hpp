@@ -174,10 +174,36 @@ struct BenchSummary {
     std::vector<std::pair<std::string, std::string>> skipped;  ///< skipped_methods()
 };
 
-/// Every method x seed on `problem`, then the statistics above. The best-known refinement runs on
-/// `reference` (the same objective without a simulated extra cost: its value does not depend on it).
-/// Throws InputError for bad options or an unknown method, NumericalError if no run found a design.
+/// Every method x seed on `problem`, then the statistics above: run_benchmark_runs, then summarize_benchmark
+/// (which a merge of runs made elsewhere calls alone). The best-known refinement runs on `reference` (the
+/// same objective without a simulated extra cost: its value does not depend on it). Throws InputError for
+/// bad options or an unknown method, NumericalError if no run found a design.
 [[nodiscard]] BenchSummary run_benchmark(const opt::Problem& problem, const opt::Problem& reference,
                                          const BenchOptions& options);
+/// The runs alone: every method of options (canonical order if empty), each with every seed.
+[[nodiscard]] std::vector<BenchRun> run_benchmark_runs(const opt::Problem& problem, const BenchOptions& options);
+/// The statistics of a complete set of runs (every method x seed of options, in any order; InputError
+/// naming a missing one); `eval_seconds` the measured cost of one exact evaluation.
+[[nodiscard]] BenchSummary summarize_benchmark(std::vector<BenchRun> runs, const opt::Problem& reference,
+                                               const BenchOptions& options, double eval_seconds);
+
+// ---- a panel of pairs: one benchmark per pair, then profiles across the panel ----
+
+/// Data profile of one method across a panel (Moré & Wild 2009, with the pair x seed runs as the problem
+/// set): the fraction of runs whose best-so-far is within `target` (relative error against its pair's
+/// best-known value) after n exact evaluations, and after t seconds (a run that ended earlier keeps its
+/// final value: what its budget gave by then).
+struct PanelProfile {
+    std::string method;
+    std::size_t runs = 0;  ///< pair x seed runs
+    std::vector<std::size_t> evaluations;
+    std::vector<double> at_evaluations;  ///< fraction within target, per evaluation count
+    std::vector<double> seconds;
+    std::vector<double> at_seconds;  ///< fraction within target, per wall time
+};
+/// The profiles of every method of the pairs' summaries (all pairs ran the same methods, in the same order).
+[[nodiscard]] std::vector<PanelProfile> panel_profiles(const std::vector<const BenchSummary*>& pairs, double target,
+                                                       const std::vector<std::size_t>& evaluations,
+                                                       const std::vector<double>& seconds);
 
 }  // namespace gearopt::bench

@@ -26,6 +26,11 @@ public:
     [[nodiscard]] std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override {
         return inner_.alternative_designs(x);
     }
+    [[nodiscard]] std::vector<std::vector<double>> initial_designs() const override { return inner_.initial_designs(); }
+    [[nodiscard]] std::vector<int> parameter_groups() const override { return inner_.parameter_groups(); }
+    [[nodiscard]] std::vector<double> canonical(std::span<const double> x) const override {
+        return inner_.canonical(x);
+    }
 
 private:
     const opt::Problem& inner_;

@@ -5,6 +5,7 @@
 #include <gearopt/bench/benchmark.hpp>
 #include <gearopt/io/output.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -40,10 +41,27 @@ BenchTables bench_tables(const BenchSummary& s);
 /// The break-even paragraph of the console.
 std::string break_even_text(const BenchSummary& s);
 
+/// The panel's profiles as text: one table against exact evaluations, one against seconds (fraction of the
+/// pair x seed runs within the target), and profiles.csv.
+struct PanelTables {
+    std::string evals, time, csv;
+};
+PanelTables panel_tables(const std::vector<PanelProfile>& profiles);
+/// Each pair's median final relative error [%] per method (rows: methods, columns: pairs).
+std::string panel_pair_table(const std::vector<std::string>& pairs, const std::vector<const BenchSummary*>& summaries);
+
+/// bench.json of a panel: the pairs (each its own bench.json object, as bench_json_text) and the profiles.
+std::string panel_json_text(const std::vector<std::string>& pairs, const std::vector<const BenchSummary*>& summaries,
+                            const std::vector<BenchFacts>& facts, const std::vector<PanelProfile>& profiles,
+                            double target, const std::string& best_known_file, double wall_s);
+/// profile_vs_evaluations.svg and profile_vs_seconds.svg of a panel.
+void write_panel_plots(const std::filesystem::path& folder, const std::vector<PanelProfile>& profiles, double target,
+                       std::size_t pairs);
+
 /// traces.csv: every exact evaluation of every run.
 std::string bench_traces_csv(const BenchSummary& s);
 
 /// error_vs_evaluations.svg and error_vs_seconds.svg: median and quartile band per method (log axes).
-void write_bench_plots(const io::OutputDir& out, const BenchSummary& s);
+void write_bench_plots(const std::filesystem::path& folder, const BenchSummary& s);
 
 }  // namespace gearopt::bench

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <gearopt/contact/ltca.hpp>
+#include <gearopt/design/case_problem.hpp>
 #include <gearopt/design/gear_problem.hpp>
 #include <gearopt/design/load_range_problem.hpp>
 #include <gearopt/design/robust_problem.hpp>
@@ -38,6 +39,10 @@ struct GearOptimizeOptions {
     double torque_Nmm = 0.0;
     std::optional<design::RobustSettings> robust;  ///< optimise the robust statistic instead
     std::optional<LoadRangeSettings> load_range;   ///< optimise the load-range statistic instead
+    /// What may vary, within what, and the manufacturing limits ([design_space]); max_magnitude_um is the
+    /// default upper magnitude.
+    DesignSpaceSettings design_space;
+    unsigned roll_angle_bits = 11, magnitude_bits = 6;  ///< the GA's coding of a start and of a magnitude
     /// The case's own design (its [relief], e.g. a drawing's): the reference of the reduction. Without it the
     /// reference is the unmodified pair.
     std::optional<ReliefDesign> reference;
@@ -49,7 +54,9 @@ struct GearOptimizeSummary {
     opt::OptimizeSummary run;     ///< the optimiser's summary (trace, GA history, pipeline phases)
     std::string objective_name;   ///< peak_to_peak, harmonics, robust_mean_plus_k_std, load_range_max, ...
     std::uint64_t seed = 0;       ///< the seed the run used
-    ReliefDesign design;          ///< the certified optimum
+    ReliefDesign design;          ///< the certified optimum (magnitudes below the resolution reported as 0)
+    bool resolution_applied = false;  ///< the search's best had magnitudes below the resolution, set to 0
+    double search_best_value = 0.0;   ///< the search's best value (objective_value unless resolution_applied)
     contact::SteEvaluation eval;  ///< its exact STE evaluation
     contact::SteSummary ste;
     double objective_value = 0.0;                     ///< == run.best_value (certified)
@@ -83,6 +90,11 @@ struct GearOptimizeSummary {
     /// load-range one L; the certification adds the optimum's curve and, for those objectives, its M or L.
     std::size_t ste_evaluations = 0;
 };
+
+/// The GA's coding (bits per variable, string order) of `problem`'s free parameters: `roll_bits` per start,
+/// `magnitude_bits` per magnitude, the paper's order restricted to them.
+void fit_ga_coding(opt::OptimizeOptions& o, const GearReliefProblem& problem, unsigned roll_bits,
+                   unsigned magnitude_bits);
 
 /// Throws NumericalError if the baseline or the optimum's load sharing does not converge, if no design
 /// could be evaluated, or if certification fails; InputError for options that violate their rules.

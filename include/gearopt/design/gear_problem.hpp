@@ -12,6 +12,7 @@
 #include <gearopt/common/fourier.hpp>
 
 #include <gearopt/contact/ltca.hpp>
+#include <gearopt/design/design_space.hpp>
 #include <gearopt/optimize/problem.hpp>
 
 #include <memory>
@@ -25,11 +26,15 @@ std::string to_string(GearObjective o);
 
 class GearReliefProblem : public opt::Problem {
 public:
+    /// The paper's design space (Table 1, DesignSpace::table1): all 8 parameters, no manufacturing limits.
     GearReliefProblem(std::shared_ptr<const contact::MeshModel> model, ReliefShape shape, GearObjective objective,
                       double torque_Nmm, double max_magnitude_um = 40.0);
+    /// On `space` (design_space.hpp): its free parameters, its limits applied to every design.
+    GearReliefProblem(std::shared_ptr<const contact::MeshModel> model, ReliefShape shape, GearObjective objective,
+                      double torque_Nmm, DesignSpace space);
 
-    std::size_t dimension() const override { return 8; }
-    opt::Bounds bounds() const override { return bounds_; }
+    std::size_t dimension() const override { return space_.dimension(); }
+    opt::Bounds bounds() const override { return space_.bounds(); }
     std::optional<double> evaluate(std::span<const double> x) const override;
     std::string name() const override { return "gear relief (" + to_string(objective_) + ")"; }
     /// The peak-to-peak objective is a minimax one: its curve is the N STE samples, then every located
@@ -47,11 +52,33 @@ public:
     /// eight designs, transfers first; a transfer that leaves x as it is (the end already relieved on that
     /// gear only) is left out.
     std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override;
+    /// The classical reliefs (Harris 1958; docs/theory.md §11): at each end of the path of contact a
+    /// linear relief of magnitude about the pair's deflection at the design load (ISO 6336-1 estimate,
+    /// geometry/gear.hpp NominalLoad), long (over the whole double-contact zone, starting at the single-
+    /// contact point B or D) or short (over half of it), on the tip of one gear, the root of its mate, or
+    /// split between them (long on one, short on the other, half the magnitude each); the symmetric
+    /// choices first, at 0.6, 1 and 1.5 times the deflection, then the mixed ones at 1 times.
+    std::vector<std::vector<double>> initial_designs() const override;
+    /// Two groups: the approach end (pinion root, gear tip: coordinates 2, 3, 4, 5) and the recess end
+    /// (pinion tip, gear root: 0, 1, 6, 7).
+    std::vector<int> parameter_groups() const override;
+    /// The design with every relief of zero magnitude started at its end (its start does nothing).
+    std::vector<double> canonical(std::span<const double> x) const override;
 
-    /// The relief design of parameter vector `x` (8 values, problem units).
+    /// The relief design of parameter vector `x` (the free parameters, problem units), the design space's
+    /// limits applied.
     ReliefDesign design(std::span<const double> x) const;
-    /// Parameter vector of `d`.
+    /// The design reported for `x`: design(x) with every magnitude below the design space's resolution set
+    /// to 0 (no relief; its start at its end).
+    ReliefDesign reported_design(std::span<const double> x) const;
+    /// The complete design vector of `x` (8 values, design-vector order), the limits applied.
+    std::vector<double> full(std::span<const double> x) const { return space_.full(x); }
+    /// Parameter vector (free parameters) of `d`.
     std::vector<double> parameters(const ReliefDesign& d) const;
+    /// The objective of a complete design vector (8 values) as it is, without the design space's limits:
+    /// perturbed designs (robust objective, reliability) are evaluated as made.
+    std::optional<double> evaluate_full(std::span<const double> full_design) const;
+    const DesignSpace& space() const { return space_; }
     /// Objective of an evaluation (µm).
     double objective_of(const contact::SteEvaluation& e) const;
 
@@ -59,18 +86,25 @@ public:
     GearObjective objective() const { return objective_; }
     ReliefShape shape() const { return shape_; }
     double torque() const { return torque_; }
+    /// The names of all 8 parameters, design-vector order ("pinion.tip_start_roll_deg", ...).
     static const std::vector<std::string>& parameter_names();
+    /// The names of the free parameters.
+    std::vector<std::string> free_parameter_names() const;
     /// Bits per variable of the paper's coding: 11 per roll angle, 6 per magnitude (68 bits).
     static std::vector<unsigned> paper_bits();
     /// String order keeping the correlated groups apart (see gear_problem.cpp).
     static std::vector<std::size_t> paper_string_order();
+    /// The GA's bits of the free parameters (`roll_bits` per start, `magnitude_bits` per magnitude) and
+    /// the paper's string order restricted to them.
+    std::vector<unsigned> ga_bits(unsigned roll_bits, unsigned magnitude_bits) const;
+    std::vector<std::size_t> ga_string_order() const;
 
 private:
     std::shared_ptr<const contact::MeshModel> model_;
     ReliefShape shape_;
     GearObjective objective_;
     double torque_;
-    opt::Bounds bounds_;
+    DesignSpace space_;
     /// The harmonic objective's transform, planned once for the model's N positions (planning per call
     /// cost about 4.6 µs, several per cent of an evaluation); shared, so copies of the problem reuse it.
     std::shared_ptr<const RealDft> dft_;

@@ -30,7 +30,7 @@ class LoadRangeProblem : public opt::Problem {
 public:
     LoadRangeProblem(std::shared_ptr<const GearReliefProblem> nominal, const LoadRangeSettings& settings);
 
-    std::size_t dimension() const override { return 8; }
+    std::size_t dimension() const override { return nominal_->dimension(); }
     opt::Bounds bounds() const override { return nominal_->bounds(); }
     std::optional<double> evaluate(std::span<const double> x) const override;
     std::string name() const override { return "gear relief (load range, " + to_string(settings_.statistic) + ")"; }
@@ -45,6 +45,9 @@ public:
     std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override {
         return nominal_->alternative_designs(x);
     }
+    std::vector<std::vector<double>> initial_designs() const override { return nominal_->initial_designs(); }
+    std::vector<int> parameter_groups() const override { return nominal_->parameter_groups(); }
+    std::vector<double> canonical(std::span<const double> x) const override { return nominal_->canonical(x); }
     const GearReliefProblem& nominal() const { return *nominal_; }
 
 private:

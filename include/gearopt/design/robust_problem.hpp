@@ -34,7 +34,7 @@ class RobustReliefProblem : public opt::Problem {
 public:
     RobustReliefProblem(std::shared_ptr<const design::GearReliefProblem> nominal, const RobustSettings& settings);
 
-    std::size_t dimension() const override { return 8; }
+    std::size_t dimension() const override { return nominal_->dimension(); }
     opt::Bounds bounds() const override { return nominal_->bounds(); }
     /// mean + k std of the p-p over the M common error vectors [µm]; nullopt if any sample fails.
     std::optional<double> evaluate(std::span<const double> x) const override;
@@ -49,6 +49,9 @@ public:
     std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const override {
         return nominal_->alternative_designs(x);
     }
+    std::vector<std::vector<double>> initial_designs() const override { return nominal_->initial_designs(); }
+    std::vector<int> parameter_groups() const override { return nominal_->parameter_groups(); }
+    std::vector<double> canonical(std::span<const double> x) const override { return nominal_->canonical(x); }
     const design::GearReliefProblem& nominal() const { return *nominal_; }
 
 private:

@@ -49,4 +49,8 @@ OptimizeSettings read_optimize_settings(const CaseConfig& config, Problems* prob
 /// can pass them on as they are (examples/consumer/). Errors as read_optimize_settings.
 design::GearOptimizeOptions read_gear_optimize_options(const CaseConfig& config);
 
+/// Reads [design_space] (design/design_space.hpp; absent: the defaults). With `problems` every problem is
+/// recorded there, else the first one throws.
+design::DesignSpaceSettings read_design_space(const CaseConfig& config, Problems* problems = nullptr);
+
 }  // namespace gearopt::io

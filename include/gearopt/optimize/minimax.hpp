@@ -17,6 +17,7 @@
 // point, inside the box. A problem without a curve (has_curve() false) is an input error: use polish().
 #pragma once
 
+#include <functional>
 #include <span>
 
 #include <gearopt/optimize/polish.hpp>
@@ -29,6 +30,12 @@ struct MinimaxPolishOptions {
     double initial_radius = 0.05;       ///< trust-region radius (max norm, scaled units), (0, 0.5]
     double min_radius = 1e-6;           ///< stop below this radius, > 0
     double fd_step = 1e-4;              ///< forward-difference step (scaled units), (0, 0.01]
+    /// Threads for the d forward-difference probes of a linearisation (0 = all cores); the result is the
+    /// same for every count (the probes are recorded in coordinate order).
+    unsigned threads = 1;
+    /// Asked after every accepted step with the new point (problem units) and its value: true stops the
+    /// polish there (e.g. a multi-start that sees the polish entering a basin it knows). Empty: never.
+    std::function<bool(std::span<const double> x, double value)> stop_when;
 
     void validate() const;  ///< InputError "MinimaxPolishOptions: KEY = VALUE violates RULE"
 };

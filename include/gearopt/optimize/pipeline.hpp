@@ -1,74 +1,53 @@
-// gearopt's default optimizer (docs/theory.md §11: continuous global phase, basin hopping and minimax
-// polish): phases on one exact-evaluation budget and one recorder (every exact evaluation counts, probes
-// included):
-//   1. global screening: the surrogate GA (Kriging-prescreened GA operators) for ga_fraction of the
-//      budget; its best distinct designs (mutual scaled distance >= start_separation) become starts;
-//      ga_fraction = 0 skips it (CMA-ES then starts from random means);
-//   2. continuous global phase: CMA-ES with multi-start from those designs, then IPOP restarts from
-//      random means (cmaes.hpp), on what the GA and the phases after it (tail_fraction) leave;
-//   3. with basin hopping (hop_fraction > 0; automatic for a problem with a curve): hops from the best
-//      design, its Problem::alternative_designs first, then the fine polish of the best (hop_and_polish);
-//   3'. without it: polish of the best design and the next best distinct ones: the minimax trust-region
-//      polish (minimax.hpp) if the problem exposes its curve (a peak-to-peak), else NLopt BOBYQA (a smooth
-//      objective such as the harmonics average, or a robust statistic); or none. Budget the polish leaves
-//      unused goes back to CMA-ES restarts, and the polish runs again on the new best if it moved.
-// Every value is exact; the result is the best exactly evaluated point.
+// gearopt's default optimizer (docs/optimizer.md; docs/theory.md §11): phases on one exact-evaluation budget,
+// one wall-time limit and one recorder (every exact evaluation counts, probes included):
+//   1. optional screening: the surrogate GA (Kriging-prescreened GA operators) on ga_fraction of the budget
+//      (automatic: none for a peak-to-peak, whose minimax structure the basin search uses; a quarter for a
+//      smooth objective such as the harmonics average), and CMA-ES on cmaes_fraction; their best point is the
+//      first start of phase 2;
+//   2. the basin search (basin_search.hpp): starts from the problem's initial designs, random points,
+//      perturbations and recombinations of the best basins and their alternative designs, each polished
+//      coarsely (the minimax trust region for a peak-to-peak, BOBYQA otherwise), the results grouped into
+//      basins; it stops at its share of the limits or when the best basin has been confirmed;
+//   3. the fine polish of the best design on what is left (at least final_fraction of the budget).
+// Every value is exact; the result is the best exactly evaluated point, with the basin report.
 #pragma once
 
-#include <string>
-
+#include <gearopt/optimize/basin_search.hpp>
 #include <gearopt/optimize/cmaes.hpp>
 #include <gearopt/optimize/minimax.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/surrogate_ga.hpp>
+
+#include <string>
 
 namespace gearopt::opt {
 
 enum class PolishKind { automatic, minimax, bobyqa, none };  ///< automatic: minimax if has_curve(), else bobyqa
 [[nodiscard]] std::string to_string(PolishKind kind);
 
-/// The pipeline's CMA-ES settings: CmaesOptions with lambda = 20.
-[[nodiscard]] inline CmaesOptions pipeline_cmaes_defaults() {
-    CmaesOptions c;
-    c.lambda = 20;
-    return c;
-}
-
-/// The automatic hop_fraction of a problem with a curve (tuned on case D, seeds 1-60; README).
-inline constexpr double kAutoHopFraction = 0.54;
-
 struct PipelineOptions {
-    std::size_t budget = 1000;  ///< exact evaluations in all
-    /// Share of the surrogate GA phase, [0, 0.9] (0 = none), or -1 = automatic: none if the problem has a
-    /// curve (peak-to-peak, minimax polish), 0.25 otherwise — the better of the two on the tuning seeds
-    /// of case D (no GA) and case E (GA) at 1000 evaluations.
+    std::size_t budget = 60000;  ///< exact evaluations at most, everything included
+    double max_seconds = 10.0;   ///< wall-time limit of the run [s]; 0 = none (the budget alone)
+    /// Share of the surrogate GA phase, [0, 0.9], or -1 = automatic: 0 for a problem with a curve, 0.25
+    /// otherwise.
     double ga_fraction = -1.0;
-    std::size_t starts = 3;         ///< GA designs used as CMA-ES starts (0 = random starts only)
-    double start_separation = 0.1;  ///< minimum scaled Euclidean distance between two starts
-    double polish_fraction = 0.15;  ///< share reserved for the polish, [0, 0.9]
-    PolishKind polish = PolishKind::automatic;
-    std::size_t polish_starts = 3;  ///< designs polished after phase 2: the best, then the next best
-                                    ///< distinct ones (start_separation apart), each to convergence
-    double bound_snap = 0.0;        ///< before each polish, coordinates within this scaled distance of a
-                                    ///< bound are tried on it (greedy, <= d exact evaluations); 0 = off
-    /// Basin hopping after the CMA-ES phase (docs/theory.md, basin hopping): the share of the budget spent
-    /// perturbing the best design and polishing it (a coarse polish that stops at hop_min_radius), again
-    /// and again, keeping a result only if it is better (monotonic basin hopping); then final_fraction of
-    /// the budget polishes the best to convergence. The CMA-ES phase gets what the GA, the hops and the
-    /// final polish leave. 0 = off (CMA-ES, then polish_fraction for the polish, as before); -1 =
-    /// automatic: kAutoHopFraction for a problem with a curve (minimax polish), off otherwise.
-    double hop_fraction = -1.0;
-    double hop_step = 0.15;             ///< perturbation: uniform in +-hop_step (scaled units) per coordinate
-    std::size_t hop_coordinates = 8;    ///< coordinates perturbed per hop (a random subset), >= 1
-    double hop_min_radius = 1e-3;       ///< the coarse polish of a hop stops below this trust radius
-    std::size_t hop_evaluations = 200;  ///< at most this many exact evaluations per hop
-    double final_fraction = 0.06;       ///< share kept for the fine polish of the best (with basin hopping)
-    bool hop_alternatives = true;       ///< hops start from Problem::alternative_designs first (false: random only)
-    /// max_evaluations, starts, seed and threads set here. The pipeline's CMA-ES population is 20 (not
-    /// CMA-ES's 4 + 3 ln d = 10): better on case D at 1000 evaluations, seeds 1-15 and 101-115 (README).
-    CmaesOptions cmaes = pipeline_cmaes_defaults();
-    MinimaxPolishOptions minimax;  ///< max_evaluations set from the budget
-    PolishOptions bobyqa;          ///< max_evaluations set from the budget
+    /// Share of a CMA-ES phase before the basin search, [0, 0.9], or -1 = automatic: cmaes_evaluations or 40 %
+    /// of the budget, whichever is smaller (a good first basin quickly, which a short run then works around).
+    double cmaes_fraction = -1.0;
+    std::size_t cmaes_evaluations = 400;  ///< the automatic CMA-ES phase's evaluations
+    double final_fraction = 0.02;  ///< share kept for the fine polish of the best design, [0, 0.5]
+    std::size_t final_evaluations = 300;  ///< ... and at most this many exact evaluations for it
+    PolishKind polish = PolishKind::automatic;  ///< the basin search's and the final polish; none: no polish
+    BasinSearchOptions basins;     ///< the global phase (its limits, seed and threads are set from these)
+    /// The CMA-ES phase (max_evaluations, seed and threads set here); population 20 (not CMA-ES's own
+    /// 4 + 3 ln d), as in the earlier pipeline.
+    CmaesOptions cmaes = [] {
+        CmaesOptions c;
+        c.lambda = 20;
+        return c;
+    }();
+    MinimaxPolishOptions minimax;  ///< max_evaluations set per polish
+    PolishOptions bobyqa;          ///< max_evaluations set per polish
     std::uint64_t seed = 1;
     unsigned threads = 1;
 
@@ -80,14 +59,14 @@ struct PipelineResult {
     std::vector<double> best_x;
     double best_value = 0.0;
     std::size_t evaluations = 0, failures = 0;
-    std::size_t ga_evaluations = 0, global_evaluations = 0, polish_evaluations = 0;
-    double ga_best = 0.0, global_best = 0.0;  ///< best after the GA / the CMA-ES phase
+    std::size_t ga_evaluations = 0, cmaes_evaluations = 0, basin_evaluations = 0, polish_evaluations = 0;
+    double ga_best = 0.0, cmaes_best = 0.0, basin_best = 0.0;  ///< best after each phase (+inf if none)
     std::size_t cmaes_runs = 0;
-    std::size_t hops = 0, hops_improved = 0;  ///< basin-hopping starts, and those that found a better design
-    std::size_t hops_alternative = 0;         ///< of the hops: started from Problem::alternative_designs
-    std::size_t hop_evaluations = 0;
-    std::string polish_used;  ///< "minimax", "bobyqa" or "none"
+    BasinSearchResult basins;  ///< the basins found, the starts, why the search stopped
+    std::string polish_used;   ///< "minimax", "bobyqa" or "none"
     std::string polish_stop_reason;
+    std::string stop_reason;  ///< why the run ended: its limit, or the confirmation of the best basin
+    double seconds = 0.0;
     GaResult ga;  ///< the surrogate GA's run (empty history if skipped)
 };
 
@@ -101,29 +80,10 @@ struct PipelineResult {
                                           const GaOptions& ga = GaOptions{},
                                           const SurrogateGaOptions& surrogate = SurrogateGaOptions{});
 
-/// Phase 3 alone: polishes the recorder's best point with options.polish (automatic: minimax if the
-/// problem has a curve, else BOBYQA), then, if options.polish_starts > 1, the next best distinct designs
-/// among the points the recorder kept (keep_points) from index first_point on, each with what is left of
-/// `budget` exact evaluations; returns the polish evaluations (0 if nothing was polished). `result`
-/// (optional) receives the polish used and its last stop reason.
-std::size_t polish_designs(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
-                           std::size_t first_point = 0, PipelineResult* result = nullptr);
-
-/// Phase 3 with basin hopping alone (what run_pipeline does after CMA-ES when hop_fraction > 0): hops from
-/// the recorder's best design until options.final_fraction of options.budget is left of `budget`, the fine
-/// polish of the best, then hops with what is left; at most `budget` exact evaluations. `result`
-/// (optional) receives the hop counts, the polish used and its evaluations. Returns the evaluations.
-std::size_t hop_and_polish(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
-                           PipelineResult* result = nullptr);
-
-/// The share of the budget the phases after CMA-ES reserve: hop_fraction + final_fraction with basin
-/// hopping (hop_fraction resolved for `problem`), else polish_fraction; 0 without a polish.
-[[nodiscard]] double tail_fraction(const PipelineOptions& options, const Problem& problem);
-
-/// The best designs of `values`/`points` (problem units), best first, each at scaled Euclidean
-/// distance >= separation from those already chosen; at most `count`.
-[[nodiscard]] std::vector<std::vector<double>> distinct_best(const std::vector<std::vector<double>>& points,
-                                                             const std::vector<double>& values, const Bounds& bounds,
-                                                             std::size_t count, double separation);
+/// Phase 3 alone: the polish (options.polish; automatic: minimax if the problem has a curve, else BOBYQA)
+/// of the recorder's best point with at most `budget` exact evaluations; returns the evaluations. `result`
+/// (optional) receives the polish used and its stop reason.
+std::size_t polish_best(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
+                        PipelineResult* result = nullptr);
 
 }  // namespace gearopt::opt

@@ -42,8 +42,8 @@ struct PolishResult {
     double best_value = 0.0;
     std::size_t evaluations = 0;  ///< exact evaluations of the polish
     std::size_t failures = 0;
-    std::string stop_reason;        ///< NLopt's, as text
-    std::vector<TraceEntry> trace;  ///< the recorder's whole trace
+    std::string stop_reason;  ///< NLopt's, as text
+    // No copy of the trace: the recorder holds it (a multi-start polishes hundreds of times on one recorder).
 };
 
 /// Polishes from `start` (#d, problem units).

@@ -66,6 +66,21 @@ public:
     /// gear, which acts on the same part of the path of contact. Starting points for a polish, not claims:
     /// each is evaluated exactly like any other point. Inside the bounds. Default: none.
     [[nodiscard]] virtual std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const;
+
+    /// Starting points the problem's structure suggests before anything is evaluated (e.g. a gear pair's
+    /// classical long and short reliefs), best guesses first; evaluated exactly like any other point.
+    /// Inside the bounds. Default: none.
+    [[nodiscard]] virtual std::vector<std::vector<double>> initial_designs() const;
+
+    /// Coordinates that act together, as one group id per coordinate (e.g. the two reliefs at one end of
+    /// a gear pair's path of contact): a recombination of two designs takes whole groups from either
+    /// parent. Empty (the default): no such structure.
+    [[nodiscard]] virtual std::vector<int> parameter_groups() const;
+
+    /// The representative of the designs that act exactly like x (e.g. a gear relief of zero magnitude has
+    /// no start: any start is the same design): a multi-start measures the distance between basins on these.
+    /// Default: x itself.
+    [[nodiscard]] virtual std::vector<double> canonical(std::span<const double> x) const;
 };
 
 /// Throws InputError unless the bounds are finite, ordered and of size dimension() >= 1.
@@ -108,6 +123,9 @@ public:
     /// monotone along the index order (an entry is "known" only once all earlier ones are).
     /// Exceptions other than NumericalError are rethrown (the lowest index first) after all joined.
     std::vector<Evaluation> evaluate_batch(const std::vector<std::vector<double>>& points, unsigned threads);
+    /// The same for curves (Problem::evaluate_curve): curves[i] is point i's curve (emptied on failure).
+    std::vector<Evaluation> evaluate_curve_batch(const std::vector<std::vector<double>>& points, unsigned threads,
+                                                 std::vector<CurveEvaluation>& curves);
 
     [[nodiscard]] const std::vector<TraceEntry>& trace() const { return trace_; }
     /// Keep the point of every later exact evaluation (off by default: memory); points()[i] belongs

@@ -100,4 +100,25 @@ private:
     std::vector<double> t_;  // grid: 401 uniform points, plus ln(sinh 1) for e^t
 };
 
+/// A multi-basin minimax problem whose best basin is small, with the structure of a gear relief problem
+/// (two groups of coordinates acting apart, like the two ends of the path of contact): on [0, 1]^6,
+/// F(x) = f(x0..x2) + f(x3..x5), each f(y) = min(A(y), S(y)) of a broad bowl A(y) = 0.3 + |y - a|^2 / 0.64
+/// (the attractor: minimum 0.3 at a = (0.25, 0.25, 0.25)) and a small well S(y) = |y - s|^2 / 0.04 (minimum
+/// 0 at s = (0.8, 0.75, 0.85); it is below the bowl within about 0.26 of s, some 4 % of the cube). The global minimum is 0 at
+/// (s, s) (closed form); every other local minimum is worth 0.3 (one group in its bowl) or 0.6. The curve
+/// is {F, 0}, so F is its peak-to-peak: a minimax problem.
+class TwoWellsMinimax final : public AnalyticProblem {
+public:
+    std::size_t dimension() const override { return 6; }
+    Bounds bounds() const override;
+    std::optional<double> evaluate(std::span<const double> x) const override;
+    bool has_curve() const override { return true; }
+    std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
+    std::vector<int> parameter_groups() const override { return {0, 0, 0, 1, 1, 1}; }
+    std::string name() const override { return "two wells (minimax)"; }
+    double minimum_value() const override { return 0.0; }
+    double distance_to_minimiser(std::span<const double> x) const override;
+    static constexpr double kAttractorValue = 0.3;  ///< one group in its bowl, the other in its well
+};
+
 }  // namespace gearopt::opt
