@@ -138,6 +138,9 @@ if(GEAROPT_BUILD_TESTS)
   # The closed-form references the tests use, evaluated independently of gearopt (tests/reference/).
   add_test(NAME closed_forms COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/reference/closed_forms.py)
   set_tests_properties(closed_forms PROPERTIES LABELS reference)
+  # Every reference to a section of docs/theory.md and every link of the documents resolves.
+  add_test(NAME references COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_references.py)
+  set_tests_properties(references PROPERTIES LABELS docs)
   get_property(GEAROPT_ALL_TESTS DIRECTORY PROPERTY TESTS)
   set_tests_properties(${GEAROPT_ALL_TESTS} PROPERTIES ENVIRONMENT "GEAROPT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
 endif()

@@ -10,7 +10,7 @@
 namespace gearopt::contact {
 
 IsoStiffness iso6336_stiffness(const PairGeometry& g) {
-    // q′ regression of ISO 6336-1 method B (docs/theory.md, stiffness references).
+    // q′ regression of ISO 6336-1 method B (docs/theory.md §7).
     constexpr double C[9] = {0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182};
     const double z1 = g.pinion.z, z2 = g.gear.z, x1 = g.pinion.x, x2 = g.gear.x;
     IsoStiffness s;

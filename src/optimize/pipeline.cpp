@@ -117,7 +117,7 @@ std::size_t polish_from(EvaluationRecorder& rec, const PipelineOptions& o, const
 }  // namespace
 
 namespace {
-// Monotonic basin hopping (docs/theory.md, basin hopping). The peak-to-peak has many local minima (designs
+// Monotonic basin hopping (docs/theory.md §11). The peak-to-peak has many local minima (designs
 // where a relief start sits on a contact change, with the extremes balanced there), each reached exactly by
 // the minimax polish in about 100 evaluations, so restarting the polish from perturbed copies of the best
 // design reaches better basins more often than CMA-ES generations or random starts do (README, Optimizer).

@@ -1,5 +1,5 @@
 // STE against load on one compliance: the "Harris map" (STE peak-to-peak against torque, one line per
-// design; docs/theory.md, profile modifications and load range) and the per-level figures the load-range
+// design; docs/theory.md §3.4) and the per-level figures the load-range
 // objective combines. The FE compliance does not depend on the load, so one MeshModel serves every level;
 // only the contact (Hertz law, load sharing, contact extent) is solved again at each torque.
 #pragma once

@@ -1,4 +1,4 @@
-// Tooth-pair stiffness in the terms of the standards (docs/theory.md, stiffness references): the single
+// Tooth-pair stiffness in the terms of the standards (docs/theory.md §7): the single
 // pair stiffness c′ at the pitch point and the mean mesh stiffness c_γα, per unit face width
 // [N/(mm µm)], from the exact model with the gear bodies down to the clamped bores, and with the body
 // separated by Munro's method; beside ISO 6336-1 method B computed from the same geometry.

@@ -36,7 +36,7 @@ public:
     /// point of the continuous curve [µm], matched between evaluations by kind and position L0.
     bool has_curve() const override { return objective_ == GearObjective::peak_to_peak; }
     std::optional<opt::CurveEvaluation> evaluate_curve(std::span<const double> x) const override;
-    /// Mate transfers (docs/theory.md, basin hopping): a tip relief of one gear and the root relief of the
+    /// Mate transfers (docs/theory.md §11): a tip relief of one gear and the root relief of the
     /// other act on the same end of the path of contact (the pinion's tip and the gear's start of active
     /// profile at E, recess; the gear's tip and the pinion's start of active profile at A, approach), with the
     /// same length on the line of action. For each end, both reliefs are moved onto one of the two gears:

@@ -1,5 +1,5 @@
 // Load-range objective (beyond the paper): a relief is exact for one load only (the Harris map,
-// docs/theory.md, profile modifications and load range), so for a gearbox that runs over a load spectrum
+// docs/theory.md §3.4), so for a gearbox that runs over a load spectrum
 // the objective combines the STE peak-to-peak (of the curve) at several torques — the worst ("max") or a
 // weighted mean ("mean") over `levels` torques equally spaced from `from` to `to` times the design torque.
 // A meta-problem around a GearReliefProblem (same 8 parameters and bounds); each evaluation costs `levels`

@@ -176,7 +176,7 @@ struct SectionProperties {
 SectionProperties section_properties(const PairGeometry& g, int gear_index);
 
 /// Profile shift x·m [mm] that gives the tooth thickness `s_mm` on the reference circle,
-/// s = m (π/2 + 2 x tan α) (docs/theory.md, gear geometry).
+/// s = m (π/2 + 2 x tan α) (docs/theory.md §2.1).
 double shift_from_thickness_mm(double s_mm, double module_mm, double pressure_angle_rad);
 /// Profile shift x·m [mm] from the span measurement W_k over k teeth,
 /// W_k = m cos α [π (k − 0.5) + z inv α] + 2 x m sin α.

@@ -67,8 +67,8 @@ struct NamedRelief {
 /// a command does when it analyses another design or another torque than the case file's.
 void replace_relief_warnings(PairGeometry& g, const ReliefDesign& d);
 
-/// Where a relief starts, in the form a drawing gives it (ISO 21771 / DIN 3960 terms; docs/theory.md,
-/// profile-modification units): the roll angle ξ_s, the relief length on the line of action (L_Ca from the
+/// Where a relief starts, in the form a drawing gives it (ISO 21771 / DIN 3960 terms; docs/theory.md
+/// §3.2): the roll angle ξ_s, the relief length on the line of action (L_Ca from the
 /// tip, L_Cf from the start of active profile, L = r_b Δξ) or the diameter d = 2 r_b sqrt(1 + ξ²) where it
 /// starts. All three are exact transformations of one another.
 enum class StartForm { roll_deg, length_mm, diameter_mm };

@@ -1,4 +1,4 @@
-// CMA-ES with restarts on the box scaled to [0,1]^d (docs/theory.md, continuous global phase):
+// CMA-ES with restarts on the box scaled to [0,1]^d (docs/theory.md §11):
 // (mu/mu_w, lambda) weighted recombination, cumulative step-size adaptation, rank-one and rank-mu
 // covariance updates (Hansen's tutorial defaults). Samples outside the box are projected onto it and the
 // projected point is both evaluated and used for the update (the mean stays inside; optima on a face of

@@ -1,5 +1,5 @@
-// A local polish that knows the minimax structure of a peak-to-peak objective (docs/theory.md,
-// minimax optimization): F(x) = max_k r_k(x) - min_k r_k(x) over the curve r of Problem::evaluate_curve.
+// A local polish that knows the minimax structure of a peak-to-peak objective (docs/theory.md
+// §11): F(x) = max_k r_k(x) - min_k r_k(x) over the curve r of Problem::evaluate_curve.
 //
 // Epigraph form: minimise u - l over (x, u, l) subject to l <= r_k(x) <= u for every curve entry k. Each
 // iteration linearises the entries at the current point by forward differences (d extra exact

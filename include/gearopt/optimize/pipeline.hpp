@@ -51,7 +51,7 @@ struct PipelineOptions {
                                     ///< distinct ones (start_separation apart), each to convergence
     double bound_snap = 0.0;        ///< before each polish, coordinates within this scaled distance of a
                                     ///< bound are tried on it (greedy, <= d exact evaluations); 0 = off
-    /// Basin hopping after the CMA-ES phase (docs/theory.md, basin hopping): the share of the budget spent
+    /// Basin hopping after the CMA-ES phase (docs/theory.md §11): the share of the budget spent
     /// perturbing the best design and polishing it (a coarse polish that stops at hop_min_radius), again
     /// and again, keeping a result only if it is better (monotonic basin hopping); then final_fraction of
     /// the budget polishes the best to convergence. The CMA-ES phase gets what the GA, the hops and the

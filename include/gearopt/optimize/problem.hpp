@@ -52,7 +52,7 @@ public:
     [[nodiscard]] virtual std::optional<double> evaluate(std::span<const double> x) const = 0;
     [[nodiscard]] virtual std::string name() const { return "problem"; }
 
-    /// Minimax structure (docs/theory.md, minimax optimization): true if the objective is the
+    /// Minimax structure (docs/theory.md §11): true if the objective is the
     /// peak-to-peak of a curve, F(x) = max_k r_k(x) - min_k r_k(x), and evaluate_curve() returns it.
     [[nodiscard]] virtual bool has_curve() const { return false; }
     /// The objective and the curve values r(x) (same units as the objective) of one exact evaluation,
@@ -62,7 +62,7 @@ public:
     [[nodiscard]] virtual std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const;
 
     /// Designs that do nearly the job of x in another way, which no local method reaches from x (structure
-    /// the problem knows; docs/theory.md, basin hopping): e.g. a gear pair's relief moved onto the mating
+    /// the problem knows; docs/theory.md §11): e.g. a gear pair's relief moved onto the mating
     /// gear, which acts on the same part of the path of contact. Starting points for a polish, not claims:
     /// each is evaluated exactly like any other point. Inside the bounds. Default: none.
     [[nodiscard]] virtual std::vector<std::vector<double>> alternative_designs(std::span<const double> x) const;
