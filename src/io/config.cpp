@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -31,7 +32,7 @@ auto non_negative = [](double v) { return v >= 0; };
 bool known(double v) { return std::isfinite(v); }
 
 /// The profile shift in one of the forms a drawing gives: x·m, x, the tooth thickness on the reference
-/// circle, or a span measurement over k teeth (docs/theory.md, gear geometry). Exactly one. NaN (the
+/// circle, or a span measurement over k teeth (docs/theory.md §2.5). Exactly one. NaN (the
 /// problem recorded) when the shift cannot be read, or needs a module or pressure angle that could not.
 void read_profile_shift(TableReader& t, const std::string& name, GearInput& g) {
     const char* keys[] = {"addendum_modification_mm", "profile_shift_coefficient", "reference_thickness_mm",
@@ -482,6 +483,30 @@ ReliefInput read_relief(TableReader& t) {
                    t.key_path("gear"));
     t.finish();
     return r;
+}
+
+std::vector<ConfigKey> record_config_keys(const std::function<void()>& read) {
+    std::vector<ConfigKey> keys;
+    std::vector<ConfigKey>*& recorder = config_key_recorder();
+    std::vector<ConfigKey>* outer = recorder;
+    recorder = &keys;
+    try {
+        read();
+    } catch (const InputError&) {  // an incomplete file: what was looked up until then counts
+    } catch (...) {
+        recorder = outer;
+        throw;
+    }
+    recorder = outer;
+    return keys;
+}
+
+std::string case_context(const CaseConfig& config, double torque_Nmm) {
+    const std::string name =
+        config.title.empty() ? std::filesystem::path(config.path).filename().string() : config.title;
+    char t[64];
+    std::snprintf(t, sizeof t, "%.6g", 1e-3 * torque_Nmm);
+    return name + " — T = " + t + " N·m";
 }
 
 Case load_case(const std::string& path) {

@@ -61,10 +61,45 @@ std::string nearest_key_hint(const std::string& key, const std::set<std::string>
     return "its keys are: " + list;
 }
 
+std::vector<ConfigKey>*& config_key_recorder() {
+    thread_local std::vector<ConfigKey>* recorder = nullptr;
+    return recorder;
+}
+
+void TableReader::note(const std::string& key, const char* kind, bool required, std::optional<std::string> fallback,
+                       const std::string& rule) const {
+    std::vector<ConfigKey>* keys = config_key_recorder();
+    if (!keys) return;
+    for (ConfigKey& k : *keys)
+        if (k.table == path_ && k.key == key) {
+            if (k.kind.empty()) k.kind = kind;
+            k.required = k.required || required;
+            if (!k.fallback) k.fallback = std::move(fallback);
+            if (k.rule.empty()) k.rule = rule;
+            return;
+        }
+    keys->push_back({path_, key, kind, required, std::move(fallback), rule});
+}
+
+namespace {
+std::string fallback_text(double v) {
+    std::ostringstream s;
+    s.precision(12);
+    s << v;
+    return s.str();
+}
+std::string choices_text(const std::vector<std::string>& choices) {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : " | ") + ("\"" + c + "\"");
+    return list;
+}
+}  // namespace
+
 TableReader::TableReader(std::string file, const toml::table& table, std::string path, Problems* problems)
     : file_(std::move(file)), table_(&table), path_(std::move(path)), problems_(problems) {}
 
 bool TableReader::has(const std::string& key) {
+    note(key, "", false);
     known_.insert(key);
     return table_->contains(key);
 }
@@ -119,6 +154,7 @@ std::string describe(const toml::node& node) {
 
 std::optional<double> TableReader::optional_number(const std::string& key, const std::function<bool(double)>& ok,
                                                    const std::string& rule) {
+    note(key, "number", false, {}, rule);
     const toml::node* node = get(key, false);
     if (!node) return std::nullopt;
     double v;
@@ -181,6 +217,7 @@ std::optional<StatedValue> TableReader::optional_stated(const std::string& key, 
 std::optional<std::vector<double>> TableReader::optional_number_array(const std::string& key,
                                                                       const std::function<bool(double)>& ok,
                                                                       const std::string& rule) {
+    note(key, "numbers", false, {}, rule);
     const toml::node* node = get(key, false);
     if (!node) return std::nullopt;
     const toml::array* a = node->as_array();
@@ -209,18 +246,21 @@ std::optional<std::vector<double>> TableReader::optional_number_array(const std:
 }
 
 double TableReader::number(const std::string& key, const std::function<bool(double)>& ok, const std::string& rule) {
+    note(key, "number", true, {}, rule);
     if (!get(key, true)) return std::nan("");
     return optional_number(key, ok, rule).value_or(std::nan(""));
 }
 
 double TableReader::number_or(const std::string& key, double fallback, const std::function<bool(double)>& ok,
                               const std::string& rule) {
+    note(key, "number", false, fallback_text(fallback), rule);
     auto v = optional_number(key, ok, rule);
     return v ? *v : fallback;
 }
 
 long long TableReader::integer_or(const std::string& key, long long fallback, const std::function<bool(long long)>& ok,
                                   const std::string& rule) {
+    note(key, "integer", false, std::to_string(fallback), rule);
     const toml::node* node = get(key, false);
     if (!node) return fallback;
     auto i = node->as_integer();
@@ -237,6 +277,7 @@ long long TableReader::integer_or(const std::string& key, long long fallback, co
 
 std::optional<long long> TableReader::integer(const std::string& key, const std::function<bool(long long)>& ok,
                                               const std::string& rule) {
+    note(key, "integer", true, {}, rule);
     if (!get(key, true)) return std::nullopt;
     const toml::node* node = table_->get(key);
     auto i = node->as_integer();
@@ -253,6 +294,12 @@ std::optional<long long> TableReader::integer(const std::string& key, const std:
 
 std::string TableReader::string_or(const std::string& key, const std::string& fallback,
                                    const std::vector<std::string>& choices) {
+    note(key, "string", false, "\"" + fallback + "\"", choices_text(choices));
+    return read_string(key, fallback, choices);
+}
+
+std::string TableReader::read_string(const std::string& key, const std::string& fallback,
+                                     const std::vector<std::string>& choices) {
     const toml::node* node = get(key, false);
     if (!node) return fallback;
     auto s = node->as_string();
@@ -277,11 +324,13 @@ std::string TableReader::string_or(const std::string& key, const std::string& fa
 }
 
 std::string TableReader::string(const std::string& key, const std::vector<std::string>& choices) {
+    note(key, "string", true, {}, choices_text(choices));
     if (!get(key, true)) return "";
-    return string_or(key, "", choices);
+    return read_string(key, "", choices);
 }
 
 bool TableReader::boolean_or(const std::string& key, bool fallback) {
+    note(key, "boolean", false, fallback ? "true" : "false");
     const toml::node* node = get(key, false);
     if (!node) return fallback;
     auto b = node->as_boolean();
@@ -293,6 +342,11 @@ bool TableReader::boolean_or(const std::string& key, bool fallback) {
 }
 
 TableReader TableReader::table(const std::string& key) {
+    note(key, "table", true);
+    return sub_table(key);
+}
+
+TableReader TableReader::sub_table(const std::string& key) {
     static const toml::table empty;
     const toml::node* node = get(key, true);
     if (!node) return TableReader(file_, empty, key_path(key), problems_);
@@ -305,8 +359,9 @@ TableReader TableReader::table(const std::string& key) {
 }
 
 std::optional<TableReader> TableReader::optional_table(const std::string& key) {
+    note(key, "table", false);
     if (!has(key)) return std::nullopt;
-    return table(key);
+    return sub_table(key);
 }
 
 void TableReader::finish() {

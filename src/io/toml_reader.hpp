@@ -112,6 +112,12 @@ public:
 
 private:
     const toml::node* get(const std::string& key, bool required);
+    TableReader sub_table(const std::string& key);  ///< table() without recording the look-up
+    std::string read_string(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& choices);
+    /// Records the look-up of `key` for record_config_keys (nothing when no recording is on).
+    void note(const std::string& key, const char* kind, bool required, std::optional<std::string> fallback = {},
+              const std::string& rule = "") const;
     std::string file_;
     const toml::table* table_;
     std::string path_;
@@ -126,6 +132,9 @@ private:
 std::optional<std::string> nearest_key(const std::string& key, const std::set<std::string>& known);
 /// The hint for an unknown key: "did you mean 'PATH.K'?" for the nearest key, else the list of `known`.
 std::string nearest_key_hint(const std::string& key, const std::set<std::string>& known, const std::string& path);
+
+/// Where TableReader records the keys it looks up while record_config_keys runs (this thread only).
+std::vector<ConfigKey>*& config_key_recorder();
 
 /// Parses a TOML file; a syntax error becomes an InputError naming the file, line and column.
 toml::table parse_toml_file(const std::string& path);

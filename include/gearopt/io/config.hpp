@@ -8,6 +8,7 @@
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/geometry/relief.hpp>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,6 +55,10 @@ struct Case {
     ReliefDesign relief;
 };
 
+/// The line under a plot's title that says which case and load it shows: the case's [case] title (else
+/// its file name) and the pinion torque, e.g. "Paper case D: ... — T = 470 N·m".
+std::string case_context(const CaseConfig& config, double torque_Nmm);
+
 /// Reads and validates a case file, every section of it: the stage sections too, whether or not the
 /// command uses them (validate_stage_sections). Throws one InputError listing every problem of the file,
 /// one per line (all missing keys, all unknown keys with a hint each, every value that breaks its rule;
@@ -81,6 +86,21 @@ ReliefDesign load_relief_file(const std::string& path, const PairGeometry& geome
 
 /// Top-level sections a case file may hold (others are errors).
 const std::vector<std::string>& known_sections();
+
+/// One key a reader of a case file looked up: the validator's own view of the file format, from which the
+/// configuration reference (docs/configuration.md) is checked so that it cannot drift.
+struct ConfigKey {
+    std::string table;  ///< the dotted table, e.g. "pair", "relief.pinion"; "" for the top level (sections)
+    std::string key;
+    std::string kind;       ///< "number", "integer", "string", "boolean", "numbers", "table"; "" if only tested
+    bool required = false;  ///< read by a required reader (missing is an error where it was read so)
+    std::optional<std::string> fallback;  ///< the value used when absent (readers with a default), as text
+    std::string rule;                     ///< the rule checked on reading (the choices for a string), or ""
+};
+
+/// Runs `read` (e.g. a load_case; an InputError it throws is caught, the keys looked up until then count) and
+/// returns every key the case readers looked up meanwhile on this thread, in order of first look-up, each once.
+std::vector<ConfigKey> record_config_keys(const std::function<void()>& read);
 
 }  // namespace gearopt::io
 
