@@ -12,6 +12,7 @@
 #include <gearopt/dynamics/run.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/dynamics_report.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 
@@ -90,12 +91,16 @@ int run_dynamics_command(const DynamicsCommandOptions& o) {
     const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     io::write_text(out.file("dynamics.json"), io::dynamics_json_text(r, o.config, total_s));
     io::write_text(out.file("sweep.csv"), io::dynamics_csv(r));
-    io::write_plot(out.file("amplitude_frequency"), io::amplitude_frequency_plot(r));
-    io::write_plot(out.file("mesh_stiffness"), io::mesh_stiffness_plot(r));
-    io::write_plot(out.file("stiffness_spectrum"), io::stiffness_spectrum_plot(r));
+    const std::string context = io::case_context(c.config, c.config.pair.torque_Nmm);
+    io::write_plot(out.file("amplitude_frequency"), io::amplitude_frequency_plot(r, context));
+    io::write_plot(out.file("mesh_stiffness"), io::mesh_stiffness_plot(r, context));
+    io::write_plot(out.file("stiffness_spectrum"), io::stiffness_spectrum_plot(r, context));
+    io::write_html_report(out.file("report.html"),
+                          io::dynamics_html_report(r, c.config, out.staging_path(), command_line()));
     const auto dir = out.commit();
     std::cout << "\nwrote " << dir.string()
-              << "/{dynamics.json, sweep.csv, amplitude_frequency.svg, mesh_stiffness.svg, stiffness_spectrum.svg}\n";
+              << "/{report.html, dynamics.json, sweep.csv, amplitude_frequency.svg, mesh_stiffness.svg, "
+                 "stiffness_spectrum.svg}\n";
     return 0;
 }
 }  // namespace

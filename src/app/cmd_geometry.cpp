@@ -8,6 +8,7 @@
 #include <gearopt/geometry/run.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/geometry_report.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/modification_report.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
@@ -40,17 +41,24 @@ int run_geometry_command(const GeometryCommandOptions& o) {
     io::write_text(out.file("geometry.json"), io::geometry_json_text(s, o.config));
     io::write_text(out.file("profile.csv"), io::profile_csv(s));
     io::write_text(out.file("kchart.csv"), io::kchart_csv(s));
-    io::write_plot(out.file("kchart"),
-                   io::kchart_plot(s.kchart, "K-chart (" + std::string(to_string(s.relief.shape)) + " relief)"));
+    const std::string context = io::case_context(c.config, c.config.pair.torque_Nmm);
+    io::write_plot(
+        out.file("kchart"),
+        io::kchart_plot(s.kchart,
+                        io::plot_title("K-chart (" + std::string(to_string(s.relief.shape)) + " relief)", context)));
     io::write_plot(out.file("mesh"), io::mesh_plot(s));
     io::write_modification_files(
         out, s.relief, s.geometry, io::read_tolerance(c.config),
         o.relief ? "relief of " + std::filesystem::path(*o.relief).filename().string() : std::string("case relief"));
 
+    io::write_html_report(out.file("report.html"),
+                          io::geometry_html_report(s, c.config, out.staging_path(), command_line()));
+
     const auto final_dir = out.commit();
-    std::cout << "\nwrote " << final_dir.string()
-              << "/{geometry.json, profile.csv, kchart.csv, mesh.svg, kchart.svg, modification_pinion.csv/.svg, "
-                 "modification_gear.csv/.svg}\n";
+    std::cout
+        << "\nwrote " << final_dir.string()
+        << "/{report.html, geometry.json, profile.csv, kchart.csv, mesh.svg, kchart.svg, modification_pinion.csv/.svg, "
+           "modification_gear.csv/.svg}\n";
     return 0;
 }
 }  // namespace

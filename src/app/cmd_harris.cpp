@@ -1,7 +1,7 @@
 // `gearopt harris CONFIG [--relief FILE]... [--compare RESULT.json]... [--from F] [--to F] [--steps N]
 // [--out DIR]`: the Harris map — STE peak-to-peak (of the curve), mean and harmonics against torque, from
 // F to F times the design torque, for the unmodified pair and every design given. One FE compliance; the
-// contact is solved again at each load (docs/theory.md, profile modifications and load range). Writes
+// contact is solved again at each load (docs/theory.md §3.4). Writes
 // harris.json, harris.csv and harris.svg. The figures come from contact::run_harris (contact/harris.hpp);
 // this file parses, calls, prints and writes.
 #include "commands.hpp"
@@ -10,6 +10,7 @@
 #include <gearopt/contact/harris.hpp>
 #include <gearopt/io/config.hpp>
 #include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/output.hpp>
 
 #include <algorithm>
@@ -63,13 +64,15 @@ int run_harris_command(const HarrisCommandOptions& o) {
     const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     io::write_text(out.file("harris.json"), io::harris_json_text(s, o.config, total_s));
     io::write_text(out.file("harris.csv"), io::harris_csv(s));
-    io::write_plot(out.file("harris"), io::harris_plot(s));
+    io::write_plot(out.file("harris"), io::harris_plot(s, io::case_context(c.config, c.config.pair.torque_Nmm)));
+    io::write_html_report(out.file("report.html"),
+                          io::harris_html_report(s, c.config, out.staging_path(), command_line()));
     const auto dir = out.commit();
     std::cout << "\n"
               << s.designs.size() << " design(s) x " << s.torques.size() << " loads in "
               << io::num(s.contact_solves_s, 3) << " s (compliance " << io::num(s.compliance_s, 3) << " s"
               << (s.compliance_cached ? ", cached" : "") << ")\nwrote " << dir.string()
-              << "/{harris.json, harris.csv, harris.svg}\n";
+              << "/{report.html, harris.json, harris.csv, harris.svg}\n";
     return 0;
 }
 }  // namespace

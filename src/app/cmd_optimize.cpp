@@ -7,14 +7,21 @@
 #include "commands.hpp"
 #include "common.hpp"
 
+#include <gearopt/contact/harris.hpp>
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/design/gear_optimize.hpp>
+#include <gearopt/dynamics/run.hpp>
 #include <gearopt/io/config.hpp>
+#include <gearopt/io/dynamics_report.hpp>
+#include <gearopt/io/harris_report.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/modification_report.hpp>
 #include <gearopt/io/optimize_config.hpp>
 #include <gearopt/io/optimize_report.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
+#include <gearopt/io/reliability_report.hpp>
+#include <gearopt/reliability/monte_carlo.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -29,6 +36,7 @@ struct OptimizeCli {
     bool polish_on = false, polish_off = false;
     std::optional<long long> seed;
     std::optional<int> threads;
+    bool reliability = false, harris = false, dynamics = false;  ///< checks of the optimum for report.html
 };
 
 // The command line over the case's [optimizer]/[surrogate]/[polish]/[pipeline] settings.
@@ -90,6 +98,72 @@ void print_pipeline_phases(const opt::OptimizeSummary& r) {
                  pr.polish_stop_reason.c_str());
 }
 
+/// The checks of the optimum asked for on the command line: each writes the files of its own command into
+/// the run's folder and returns its sections of report.html.
+std::vector<io::HtmlSection> run_checks(const OptimizeCli& o, const io::Case& c, const contact::EvaluatorSettings& es,
+                                        const contact::MeshModelBuild& build, const design::GearOptimizeSummary& r,
+                                        const design::GearOptimizeOptions& options, const io::OutputDir& out) {
+    std::vector<io::HtmlSection> sections;
+    const std::string context = io::case_context(c.config, options.torque_Nmm);
+    const ReliefDesign reference = c.config.relief.given ? c.relief : no_relief(c.geometry);
+    const std::string reference_name = c.config.relief.given ? "case relief" : "unmodified";
+    if (o.reliability) {
+        std::cerr << "gearopt optimize: reliability of the optimum (Monte Carlo)...\n";
+        reliability::ReliabilityOptions ro;
+        ro.tolerance = io::read_tolerance(c.config);
+        ro.threads = options.optimize.threads.value_or(0);
+        ro.validate("gearopt optimize --reliability");
+        const design::GearReliefProblem problem(build.model, r.design.shape, design::GearObjective::peak_to_peak,
+                                                options.torque_Nmm);
+        const reliability::ReliabilitySummary st = reliability::run_reliability(problem, r.design, ro);
+        io::ReliabilityInput in{(out.final_path() / "result.json").string(),
+                                o.config,
+                                c,
+                                r.design,
+                                options.torque_Nmm,
+                                r.ste.peak_to_peak_um};
+        io::write_text(out.file("reliability.json"), io::reliability_json_text(st, in));
+        io::write_text(out.file("samples.csv"), io::reliability_samples_csv(st));
+        io::write_plot(out.file("histogram"), io::reliability_histogram_plot(st, context));
+        io::write_plot(out.file("bands"), io::reliability_bands_plot(st, context));
+        io::write_plot(out.file("sensitivity"), io::reliability_sensitivity_plot(st, context));
+        for (auto& s : io::reliability_html_sections(st, out.staging_path())) sections.push_back(std::move(s));
+    }
+    if (o.harris) {
+        std::cerr << "gearopt optimize: Harris map of the optimum...\n";
+        contact::HarrisOptions ho;
+        ho.design_torque_Nmm = c.config.pair.torque_Nmm;
+        ho.validate("gearopt optimize --harris");
+        std::vector<NamedRelief> designs{{"unmodified", "no relief", no_relief(c.geometry)}};
+        if (c.config.relief.given) designs.push_back({"case relief", o.config, c.relief});
+        designs.push_back({"optimum", "this run", r.design});
+        const contact::HarrisSummary hs = contact::run_harris(build, designs, ho);
+        io::write_text(out.file("harris.json"), io::harris_json_text(hs, o.config, 0.0));
+        io::write_text(out.file("harris.csv"), io::harris_csv(hs));
+        io::write_plot(out.file("harris"), io::harris_plot(hs, context));
+        for (auto& s : io::harris_html_sections(hs, out.staging_path())) sections.push_back(std::move(s));
+    }
+    if (o.dynamics) {
+        dyn::DynamicsOptions ds = io::read_dynamics_settings(c.config);
+        ds.threads = static_cast<int>(options.optimize.threads.value_or(0));
+        contact::EvaluatorSettings evs = es;
+        evs.contact.positions = ds.samples;  // the stiffness samples of the dynamic model
+        const contact::MeshModelBuild dyn_build = build_model("optimize --dynamics", c.geometry, evs);
+        std::cerr << "gearopt optimize: dynamic check of the optimum against the " << reference_name << "...\n";
+        const std::vector<NamedRelief> designs{
+            {reference_name, c.config.relief.given ? o.config : "no relief", reference},
+            {"optimum", "this run", r.design}};
+        const dyn::DynamicsSummary dsum = dyn::run_dynamics(dyn_build, c.config.pair, designs, ds);
+        io::write_text(out.file("dynamics.json"), io::dynamics_json_text(dsum, o.config, dsum.sweep_s));
+        io::write_text(out.file("sweep.csv"), io::dynamics_csv(dsum));
+        io::write_plot(out.file("amplitude_frequency"), io::amplitude_frequency_plot(dsum, context));
+        io::write_plot(out.file("mesh_stiffness"), io::mesh_stiffness_plot(dsum, context));
+        io::write_plot(out.file("stiffness_spectrum"), io::stiffness_spectrum_plot(dsum, context));
+        for (auto& s : io::dynamics_html_sections(dsum, out.staging_path())) sections.push_back(std::move(s));
+    }
+    return sections;
+}
+
 int run_optimize(const OptimizeCli& o) {
     const auto t_start = std::chrono::steady_clock::now();
     const io::Case c = io::load_case(o.config);
@@ -109,13 +183,25 @@ int run_optimize(const OptimizeCli& o) {
     const io::OptimizeRunFacts facts{o.config, wall, build.compliance_seconds};
     io::write_text(out.file("result.json"), io::optimize_result_json_text(r, options, facts, c));
     io::write_text(out.file("history.csv"), io::optimize_history_csv(r.run));
-    io::write_optimize_plots(out, r, *build.model);
-    io::write_plot(out.file("kchart"), kchart_plot(kchart(r.design, c.geometry), "K-chart of the optimum"));
+    const std::string context = io::case_context(c.config, options.torque_Nmm);
+    io::write_optimize_plots(out, r, *build.model, context);
+    io::write_plot(out.file("kchart"),
+                   kchart_plot(kchart(r.design, c.geometry), io::plot_title("K-chart of the optimum", context)));
     io::write_modification_files(out, r.design, c.geometry, io::read_tolerance(c.config), "optimum");
+    std::vector<io::HtmlSection> checks = run_checks(o, c, es, build, r, options, out);
+    io::write_html_report(out.file("report.html"), io::optimize_html_report(r, options, c, out.staging_path(),
+                                                                            command_line(), wall, std::move(checks)));
     const auto dir = out.commit();
     std::cout << "\nwrote " << dir.string()
-              << "/{result.json, history.csv, convergence.svg, ste_before_after.svg, kchart.svg, "
-                 "modification_pinion.csv/.svg, modification_gear.csv/.svg}\n";
+              << "/{report.html, result.json, history.csv, convergence.svg, ste_before_after.svg, "
+                 "ste_before_after_mean_removed.svg, harmonics_before_after.svg, kchart.svg, "
+                 "modification_pinion.csv/.svg, modification_gear.csv/.svg"
+              << (o.reliability ? ", reliability.json, samples.csv, histogram.svg, bands.svg, sensitivity.svg" : "")
+              << (o.harris ? ", harris.json, harris.csv, harris.svg" : "")
+              << (o.dynamics ? ", dynamics.json, sweep.csv, amplitude_frequency.svg, mesh_stiffness.svg, "
+                               "stiffness_spectrum.svg"
+                             : "")
+              << "}\n";
     return 0;
 }
 }  // namespace
@@ -139,6 +225,17 @@ Command register_optimize(CLI::App& app) {
     sub->add_option("--seed", o->seed, "random seed of the GA (default: [optimizer] seed, else 1)");
     sub->add_option("--threads", o->threads,
                     "threads for exact evaluations of a population (0 = all cores); results do not depend on it");
+    sub->add_flag("--reliability", o->reliability,
+                  "also a Monte Carlo of the optimum under manufacturing tolerances (100 samples; the tolerances of "
+                  "[robust], else +-1 um and +-0.2 deg for 90 % of the gears): the files of gearopt reliability and "
+                  "its section in report.html");
+    sub->add_flag(
+        "--harris", o->harris,
+        "also the Harris map (peak-to-peak against load, 0.1 to 1.5 times the torque) of the unmodified "
+        "pair, the case's relief and the optimum: the files of gearopt harris and its section in report.html");
+    sub->add_flag("--dynamics", o->dynamics,
+                  "also the dynamic check ([dynamics] settings) of the optimum against the case's relief or the "
+                  "unmodified pair: the files of gearopt dynamics and its section in report.html");
     add_out_option(sub, o->out);
     return {sub, [o] { return run_optimize(*o); }};
 }

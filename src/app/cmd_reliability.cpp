@@ -10,6 +10,7 @@
 #include <gearopt/contact/ltca.hpp>
 #include <gearopt/design/gear_problem.hpp>
 #include <gearopt/io/config.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/output.hpp>
 #include <gearopt/io/plot.hpp>
 #include <gearopt/io/reliability_report.hpp>
@@ -64,13 +65,16 @@ int run_reliability(const ReliabilityArgs& o) {
     std::cout << io::reliability_tables_text(summary);
     io::write_text(out.file("reliability.json"), io::reliability_json_text(summary, in));
     io::write_text(out.file("samples.csv"), io::reliability_samples_csv(summary));
-    io::write_plot(out.file("histogram"), io::reliability_histogram_plot(summary));
-    io::write_plot(out.file("bands"), io::reliability_bands_plot(summary));
-    io::write_plot(out.file("sensitivity"), io::reliability_sensitivity_plot(summary));
+    const std::string context = io::case_context(in.config.config, in.torque_Nmm);
+    io::write_plot(out.file("histogram"), io::reliability_histogram_plot(summary, context));
+    io::write_plot(out.file("bands"), io::reliability_bands_plot(summary, context));
+    io::write_plot(out.file("sensitivity"), io::reliability_sensitivity_plot(summary, context));
+    io::write_html_report(out.file("report.html"),
+                          io::reliability_html_report(summary, in, out.staging_path(), command_line()));
 
     const auto dir = out.commit();
     std::cout << "\nwrote " << dir.string()
-              << "/{reliability.json, samples.csv, histogram.svg, bands.svg, sensitivity.svg}\n";
+              << "/{report.html, reliability.json, samples.csv, histogram.svg, bands.svg, sensitivity.svg}\n";
     return 0;
 }
 }  // namespace

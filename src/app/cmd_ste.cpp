@@ -49,13 +49,16 @@ int run_ste_command(const SteCommandOptions& o) {
     io::write_text(out.file("ste.json"), io::ste_json_text(s, o.config));
     io::write_text(out.file("ste.csv"), io::ste_csv(*s.model, s.evaluation));
     io::write_text(out.file("ste_curve_points.csv"), io::ste_curve_points_csv(*s.model, s.evaluation));
-    io::write_plot(out.file("ste"), io::ste_plot(s));
-    io::write_plot(out.file("load_sharing"), io::load_sharing_plot(s));
-    io::write_plot(out.file("spectrum"), io::ste_spectrum_plot(s));
+    const std::string context = io::case_context(c.config, s.torque_Nmm);
+    io::write_plot(out.file("ste"), io::ste_plot(s, context));
+    io::write_plot(out.file("load_sharing"), io::load_sharing_plot(s, context));
+    io::write_plot(out.file("spectrum"), io::ste_spectrum_plot(s, context));
+    io::write_html_report(out.file("report.html"),
+                          io::ste_html_report(s, c.config, out.staging_path(), command_line()));
 
     const auto dir = out.commit();
     std::cout << "\nwrote " << dir.string()
-              << "/{ste.json, ste.csv, ste_curve_points.csv, ste.svg, load_sharing.svg, spectrum.svg}\n";
+              << "/{report.html, ste.json, ste.csv, ste_curve_points.csv, ste.svg, load_sharing.svg, spectrum.svg}\n";
     return 0;
 }
 }  // namespace

@@ -19,6 +19,12 @@
 
 namespace gearopt::app {
 
+/// The command line as typed (set by main), shell-quoted where needed: the first fact of every report.html.
+inline std::string& command_line() {
+    static std::string line;
+    return line;
+}
+
 inline void print_warnings(const PairGeometry& g) {
     for (const auto& w : g.warnings) std::cerr << "gearopt: warning: " << w << "\n";
 }

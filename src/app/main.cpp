@@ -7,6 +7,7 @@
 // SIGINT, SIGTERM and SIGHUP remove the run's staging folder and end the process by the signal itself
 // (interrupt.hpp), which a shell reports as 128 + the signal number.
 #include "commands.hpp"
+#include "common.hpp"
 #include "interrupt.hpp"
 
 #include <gearopt/common/error.hpp>
@@ -74,6 +75,16 @@ int main(int argc, char** argv) {
         // and succeed, every other parse error is a usage error.
         const int cli_code = app.exit(e);
         return cli_code == 0 ? 0 : gearopt::kExitUsageError;
+    }
+    std::string& line = gearopt::app::command_line();
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = i == 0 ? std::string("gearopt") : std::string(argv[i]);
+        const bool plain = !a.empty() && a.find_first_not_of(
+                                             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                             "_-./=:,+@%") == std::string::npos;
+        std::string quoted = "'";
+        for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+        line += (i ? " " : "") + (plain ? a : quoted + "'");
     }
     const int code = run_parsed(commands);
     gearopt::app::finish_interrupt_cleanup();

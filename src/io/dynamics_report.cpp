@@ -58,7 +58,7 @@ double max_multiplier_modulus(const dyn::SweepPoint& p) {
     return std::max(std::abs(p.multipliers[0]), std::abs(p.multipliers[1]));
 }
 
-const char* design_colour(std::size_t d) { return d == 0 ? "#8c8c8c" : "#000000"; }
+const char* design_colour(std::size_t d) { return d == 0 ? "#8c8c8c" : "#1f77b4"; }
 const char* region_colour(std::size_t d) { return d == 0 ? "#f4a582" : "#92c5de"; }
 
 /// One sweep of dynamics.json: per frequency the statistics of x/b, the period and the classification.
@@ -296,10 +296,24 @@ std::string dynamics_report(const dyn::DynamicsSummary& summary) {
     return o.str();
 }
 
-PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& summary) {
+SecondaryAxis speed_axis(const dyn::DynamicsSummary& summary) {
+    // Omega = omega_m / omega_n: the mesh frequency f = Omega omega_n / 2 pi, the pinion speed 60 f / z1.
+    const double wn = summary.designs.front().model.scales().natural_frequency_rad_s;
+    const double z1 = summary.geometry.pinion.z;
+    SecondaryAxis a;
+    a.scale = 60.0 * wn / (kTwoPi * z1);
+    a.title = "pinion speed [rpm] and mesh frequency [Hz] (ω_n = " + fmt("%.0f", wn) + " rad/s of " +
+              summary.designs.front().name + ")";
+    a.label = [z1](double rpm) { return fmt("%.0f rpm", rpm) + "\n" + fmt("%.0f Hz", rpm * z1 / 60.0); };
+    return a;
+}
+
+PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& summary, const std::string& context) {
     const auto& designs = summary.designs;
-    PlotSpec spec{"Amplitude-frequency diagram: max and min of x/b (shaded: contact loss; red points: period >= 2)",
-                  "omega_m / omega_n",
+    PlotSpec spec{plot_title("Amplitude-frequency diagram: max and min of x/b (shaded: contact loss; red points: "
+                             "period ≥ 2)",
+                             context),
+                  "Ω = ω_m / ω_n (mesh frequency over the natural frequency of the design)",
                   "x / b",
                   {},
                   false,
@@ -307,7 +321,8 @@ PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& summary) {
                   false,
                   "",
                   1000,
-                  650};
+                  680};
+    spec.x2 = speed_axis(summary);
     std::ostringstream extra;
     extra << "set key below\n"
           << "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 3 lc rgb '#555555'\n"
@@ -321,7 +336,7 @@ PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& summary) {
                                      " lc rgb '" + design_colour(k) + "'";
             io::Series mx{d.name + " " + dyn::to_string(sw.direction) + " (max, min)", {}, {}, line};
             io::Series mn{"", {}, {}, line};  // same key entry as the max
-            io::Series pd{d.name + " " + dyn::to_string(sw.direction) + " period >= 2",
+            io::Series pd{d.name + " " + dyn::to_string(sw.direction) + " period ≥ 2",
                           {},
                           {},
                           std::string("points pt ") + (k == 0 ? "7" : "5") + " ps 0.5 lc rgb '#d7191c'"};
@@ -345,11 +360,11 @@ PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& summary) {
     return spec;
 }
 
-PlotSpec mesh_stiffness_plot(const dyn::DynamicsSummary& summary) {
+PlotSpec mesh_stiffness_plot(const dyn::DynamicsSummary& summary, const std::string& context) {
     const auto& designs = summary.designs;
-    PlotSpec spec{"Mesh stiffness over one mesh cycle (k = W/STE)",
-                  "mesh cycle (t omega_m / 2 pi)",
-                  "k [N/um]",
+    PlotSpec spec{plot_title("Mesh stiffness over one mesh cycle (k = W/STE)", context),
+                  "mesh cycle (t ω_m / 2π)",
+                  "k [N/µm]",
                   {},
                   false,
                   false,
@@ -379,9 +394,9 @@ PlotSpec mesh_stiffness_plot(const dyn::DynamicsSummary& summary) {
     return spec;
 }
 
-PlotSpec stiffness_spectrum_plot(const dyn::DynamicsSummary& summary) {
+PlotSpec stiffness_spectrum_plot(const dyn::DynamicsSummary& summary, const std::string& context) {
     const auto& designs = summary.designs;
-    PlotSpec spec{"Mesh stiffness spectrum",
+    PlotSpec spec{plot_title("Mesh stiffness spectrum", context),
                   "harmonic of the mesh frequency",
                   "k_j / k_0",
                   {},
@@ -402,6 +417,71 @@ PlotSpec stiffness_spectrum_plot(const dyn::DynamicsSummary& summary) {
         spec.series.push_back(bars);
     }
     return spec;
+}
+
+std::vector<HtmlSection> dynamics_html_sections(const dyn::DynamicsSummary& summary, const std::filesystem::path& dir) {
+    const auto& designs = summary.designs;
+    const double z1 = summary.geometry.pinion.z;
+    HtmlTable model{"The model of each design (1-DOF, backlash, mesh stiffness k = W/STE)",
+                    {"design", "source", "STE p-p", "mean stiffness k0", "ω_n", "ω_n / 2π", "pinion speed at Ω = 1"},
+                    {}};
+    for (const auto& d : designs) {
+        const double wn = d.model.scales().natural_frequency_rad_s;
+        model.rows.push_back({d.name, d.source, fmt("%.3f µm", d.ste_peak_to_peak_um),
+                              fmt("%.1f N/µm", d.model.scales().mean_stiffness_N_per_m * 1e-6), fmt("%.0f rad/s", wn),
+                              fmt("%.1f Hz", wn / kTwoPi), fmt("%.0f rpm", 60.0 * wn / (kTwoPi * z1))});
+    }
+    HtmlTable found{"What each sweep found (Ω = ω_m/ω_n of that design)",
+                    {"design", "sweep", "period doubling", "contact loss (x/b < 1)", "back-side impact (x/b < −1)",
+                     "largest p-p of x/b"},
+                    {}};
+    for (const auto& d : designs)
+        for (const auto& sw : d.sweeps) {
+            std::string peaks;
+            for (const auto* q : amplitude_peaks(sw, 2))
+                peaks += (peaks.empty() ? "" : "; ") + fmt("%.3f", q->stats.peak_to_peak()) +
+                         " at Ω = " + fmt("%.3f", q->omega);
+            found.rows.push_back({d.name, dyn::to_string(sw.direction), ranges_text(dyn::period_doubling_ranges(sw)),
+                                  ranges_text(dyn::contact_loss_ranges(sw)),
+                                  ranges_text(dyn::backside_impact_ranges(sw)), peaks.empty() ? "–" : peaks});
+        }
+    const dyn::DynamicsOptions& o = summary.options;
+    std::vector<HtmlSection> out;
+    out.push_back(
+        {"Dynamic check",
+         {HtmlBlock::paragraph("Frequency sweep of Ω = ω_m/ω_n from " + fmt("%g", o.from) + " to " + fmt("%g", o.to) +
+                               " in " + std::to_string(o.steps) + " steps, " + std::to_string(o.samples) +
+                               " stiffness samples per mesh cycle, " + std::to_string(o.kept_harmonics()) +
+                               " harmonics; every steady state found by shooting and classified by its Floquet "
+                               "multipliers. x is the dynamic transmission error, b half the backlash."),
+          HtmlBlock::table_of(model), HtmlBlock::table_of(found),
+          HtmlBlock::figure(dir / "amplitude_frequency.svg",
+                            "Amplitude–frequency diagram: max and min of x/b against Ω; top axis: the pinion speed "
+                            "and the mesh frequency of the first design (each design's Ω uses its own ω_n)."),
+          HtmlBlock::figure(dir / "mesh_stiffness.svg",
+                            "Mesh stiffness over one mesh cycle: samples and Fourier series."),
+          HtmlBlock::figure(dir / "stiffness_spectrum.svg", "Harmonics of the mesh stiffness relative to its mean.")}});
+    return out;
+}
+
+HtmlReport dynamics_html_report(const dyn::DynamicsSummary& s, const CaseConfig& config,
+                                const std::filesystem::path& dir, const std::string& command_line) {
+    HtmlReport r;
+    r.title = "gearopt dynamics: amplitude–frequency diagram";
+    r.subtitle = case_context(config, config.pair.torque_Nmm);
+    r.facts = run_facts(command_line, {{"case file", absolute_path(config.path)}});
+    r.warnings = s.geometry.warnings;
+    r.sections = dynamics_html_sections(s, dir);
+    HtmlSection designs{"Designs", {}};
+    for (const auto& d : s.designs)
+        designs.blocks.push_back(HtmlBlock::table_of(relief_drawing_table(d.relief, s.geometry, d.name)));
+    r.sections.push_back(designs);
+    r.sections.push_back(files_section(dir, {{"dynamics.json", "every figure of this page, each sweep point"},
+                                             {"sweep.csv", "one row per design, direction and frequency"},
+                                             {"amplitude_frequency.svg", "amplitude-frequency diagram"},
+                                             {"mesh_stiffness.svg", "mesh stiffness"},
+                                             {"stiffness_spectrum.svg", "stiffness spectrum"}}));
+    return r;
 }
 
 }  // namespace gearopt::io

@@ -45,7 +45,7 @@ std::string kchart_csv(const GeometrySummary& s) {
 PlotSpec kchart_plot(const std::vector<KChartPoint>& points, std::string title) {
     PlotSpec k{std::move(title),
                "roll angle [deg]",
-               "deviation from the involute [um]",
+               "deviation from the involute [µm]",
                {},
                false,
                false,
@@ -53,9 +53,13 @@ PlotSpec kchart_plot(const std::vector<KChartPoint>& points, std::string title) 
                "",
                900,
                500};
-    k.series = {{"pinion", {}, {}, "lines lw 2"}, {"gear", {}, {}, "lines lw 2"}};
-    for (const auto& p : points)
-        k.series[p.gear_index].x.push_back(p.roll_deg), k.series[p.gear_index].y.push_back(-p.relief_um);
+    // The gear first, dashed, and the pinion drawn over it: where both coincide (often at zero) both show.
+    k.series = {{"gear", {}, {}, "lines lw 3 dt 2 lc rgb '#d62728'"},
+                {"pinion", {}, {}, "lines lw 2 lc rgb '#1f77b4'"}};
+    for (const auto& p : points) {
+        Series& s = k.series[p.gear_index == 0 ? 1 : 0];
+        s.x.push_back(p.roll_deg), s.y.push_back(-p.relief_um);
+    }
     return k;
 }
 

@@ -85,12 +85,12 @@ std::string harris_csv(const contact::HarrisSummary& s) {
     return t.str();
 }
 
-PlotSpec harris_plot(const contact::HarrisSummary& summary) {
+PlotSpec harris_plot(const contact::HarrisSummary& summary, const std::string& context) {
     const auto& designs = summary.designs;
     const double design_torque_Nmm = summary.design_torque_Nmm;
-    PlotSpec p{"Harris map: STE peak-to-peak against load",
-               "pinion torque [N m]",
-               "STE peak-to-peak (of the curve) [um]",
+    PlotSpec p{plot_title("Harris map: STE peak-to-peak against load", context),
+               "pinion torque [N·m]",
+               "STE peak-to-peak (of the curve) [µm]",
                {},
                false,
                false,
@@ -101,9 +101,11 @@ PlotSpec harris_plot(const contact::HarrisSummary& summary) {
     const std::string x = num(1e-3 * design_torque_Nmm, 8);
     p.extra = "set yrange [0:*]\nset arrow from " + x + ", graph 0 to " + x +
               ", graph 1 nohead dt 2 lw 1.5 lc rgb 'gray40'\n" + "set label 'design torque " +
-              num(1e-3 * design_torque_Nmm, 6) + " N m' at " + x + ", graph 0.95 left offset 0.5,0";
-    for (const auto& d : designs) {
-        Series s{d.name, {}, {}, "linespoints lw 2 pt 7 ps 0.7"};
+              num(1e-3 * design_torque_Nmm, 6) + " N·m' at " + x + ", graph 0.95 left offset 0.5,0 noenhanced";
+    static const char* colours[] = {"#7f7f7f", "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+    for (std::size_t k = 0; k < designs.size(); ++k) {
+        const auto& d = designs[k];
+        Series s{d.name, {}, {}, "linespoints lw 2 pt 7 ps 0.7 lc rgb '" + std::string(colours[k % 7]) + "'"};
         for (const auto& l : d.levels) s.x.push_back(1e-3 * l.torque_Nmm), s.y.push_back(l.peak_to_peak_um);
         p.series.push_back(std::move(s));
     }

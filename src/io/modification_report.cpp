@@ -28,7 +28,7 @@ std::string printf_num(const char* format, double v) {
 
 PlotSpec modification_plot(const design::ModificationTable& t, const std::string& title) {
     PlotSpec p{title,
-               "relief (material removed normal to the involute) [um]",
+               "relief (material removed normal to the involute) [µm]",
                "diameter [mm]",
                {},
                false,
@@ -38,8 +38,8 @@ PlotSpec modification_plot(const design::ModificationTable& t, const std::string
                700,
                800};
     Series nominal{"relief", {}, {}, "lines lw 2 lc rgb '#1f77b4'"};
-    Series lo{"tolerance band (" + printf_num("+-%g um", t.tolerance.mag_tol_um) +
-                  printf_num(", +-%g deg)", t.tolerance.roll_tol_deg),
+    Series lo{"tolerance band (" + printf_num("±%g µm", t.tolerance.mag_tol_um) +
+                  printf_num(", ±%g°)", t.tolerance.roll_tol_deg),
               {},
               {},
               "lines lw 1 dt 2 lc rgb '#7f7f7f'"};
@@ -64,14 +64,14 @@ PlotSpec modification_plot(const design::ModificationTable& t, const std::string
     const double x_text = 0.55;
     if (t.C_a_um != 0) {
         hline(t.d_Ca_mm, "d_{Ca} = " + printf_num("%.3f mm", t.d_Ca_mm), "#d62728");
-        e += "set label " + gnuplot_double_quoted("C_a = " + printf_num("%.2f um", t.C_a_um)) + " at first " +
+        e += "set label " + gnuplot_double_quoted("C_a = " + printf_num("%.2f µm", t.C_a_um)) + " at first " +
              num(t.C_a_um) + ", first " + num(t.d_a_mm) + " offset 1,-1\n";
         e += "set label " + gnuplot_double_quoted("L_{Ca} = " + printf_num("%.3f mm", t.L_Ca_mm)) + " at graph " +
              num(x_text) + ", first " + num(0.5 * (t.d_Ca_mm + t.d_a_mm)) + "\n";
     }
     if (t.C_f_um != 0) {
         hline(t.d_Cf_mm, "d_{Cf} = " + printf_num("%.3f mm", t.d_Cf_mm), "#2ca02c");
-        e += "set label " + gnuplot_double_quoted("C_f = " + printf_num("%.2f um", t.C_f_um)) + " at first " +
+        e += "set label " + gnuplot_double_quoted("C_f = " + printf_num("%.2f µm", t.C_f_um)) + " at first " +
              num(t.C_f_um) + ", first " + num(t.d_Nf_mm) + " offset 1,1\n";
         e += "set label " + gnuplot_double_quoted("L_{Cf} = " + printf_num("%.3f mm", t.L_Cf_mm)) + " at graph " +
              num(x_text) + ", first " + num(0.5 * (t.d_Cf_mm + t.d_Nf_mm)) + "\n";

@@ -5,6 +5,7 @@
 #include <gearopt/io/plot.hpp>
 #include <gearopt/io/report.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -78,26 +79,144 @@ std::string optimize_history_csv(const opt::OptimizeSummary& r) {
     return hist.str();
 }
 
-void write_optimize_plots(const OutputDir& out, const design::GearOptimizeSummary& s, const contact::MeshModel& model) {
-    PlotSpec conv{
-        "Convergence", "exact evaluations", "best exact objective so far [um]", {}, false, false, true, "", 900, 500};
-    Series tr{"best so far", {}, {}, "lines lw 2"};
+std::vector<OptimizePhase> optimize_phases(const opt::OptimizeSummary& r) {
+    std::vector<OptimizePhase> phases;
+    std::size_t at = 0;
+    auto add = [&](const std::string& name, std::size_t evaluations) {
+        if (evaluations == 0) return;
+        phases.push_back({name, at, at + evaluations});
+        at += evaluations;
+    };
+    if (r.pipeline) {
+        const opt::PipelineResult& p = *r.pipeline;
+        add("surrogate GA", p.ga_evaluations);
+        add("CMA-ES", p.global_evaluations);
+        add("basin hopping", p.hop_evaluations);
+        add(p.polish_used + " polish", p.polish_evaluations);
+    } else {
+        add(r.surrogate_predictions > 0 ? "surrogate GA" : "GA", r.global_evaluations);
+        add(r.polish_used + " polish", r.polish_evaluations);
+    }
+    // What the phases do not account for (a restart, the certification) stays unlabelled.
+    return phases;
+}
+
+namespace {
+const char* kBefore = "#7f7f7f";  // the unmodified pair: grey
+const char* kReference = "#ff7f0e";
+const char* kAfter = "#1f77b4";
+
+std::string reference_name(const design::GearOptimizeSummary& s) {
+    return s.reference_source == "config" ? "case relief" : "unmodified";
+}
+}  // namespace
+
+PlotSpec convergence_plot(const design::GearOptimizeSummary& s, const std::string& context) {
+    PlotSpec conv{plot_title("Convergence: best exact " + s.objective_name + " so far", context),
+                  "exact evaluations",
+                  "best objective so far [µm]",
+                  {},
+                  false,
+                  false,
+                  true,
+                  "",
+                  900,
+                  500};
+    Series tr{"best so far (optimum " + num(s.objective_value, 6) + " µm)",
+              {},
+              {},
+              "steps lw 2 lc rgb '" + std::string(kAfter) + "'"};
     for (const auto& e : s.run.trace)
         if (std::isfinite(e.best_so_far)) tr.x.push_back(double(e.evaluation)), tr.y.push_back(e.best_so_far);
-    conv.series.push_back(tr);
-    write_plot(out.file("convergence"), conv);
-
-    PlotSpec ste{"STE before and after", "pinion roll angle [deg]", "STE [um]", {}, false, false, false, "", 900, 500};
-    const SteCurve cb = ste_curve(model, s.baseline), ca = ste_curve(model, s.eval);
-    ste.series = {
-        {"unmodified (p-p " + num(s.baseline_ste.peak_to_peak_um, 4) + " um)", cb.roll_deg, cb.ste_um, "lines lw 2"},
-        {"optimized (p-p " + num(s.ste.peak_to_peak_um, 4) + " um)", ca.roll_deg, ca.ste_um, "lines lw 2"}};
-    if (s.reference_source == "config") {
-        const SteCurve cr = ste_curve(model, s.reference);
-        ste.series.push_back({"case relief (p-p " + num(s.reference_ste.peak_to_peak_um, 4) + " um)", cr.roll_deg,
-                              cr.ste_um, "lines lw 2 dt 2"});
+    std::string extra;
+    const double last = tr.x.empty() ? 1.0 : tr.x.back();
+    int shade = 0;
+    for (const OptimizePhase& p : optimize_phases(s.run)) {
+        const double from = double(p.first), to = std::min(double(p.last), last);
+        if (to <= from) continue;
+        if (shade++ % 2 == 0)
+            extra += "set object rect from first " + num(from + 0.5, 9) + ", graph 0 to first " + num(to + 0.5, 9) +
+                     ", graph 1 fc rgb '#eef3fa' fs solid 1.0 noborder behind\n";
+        // A short phase is named below the others, its label ending at the phase.
+        const bool narrow = to - from < 0.15 * last;
+        extra += "set label " + gnuplot_single_quoted(p.name) + " at first " + num(narrow ? to : 0.5 * (from + to), 9) +
+                 (narrow ? ", graph 0.90 right" : ", graph 0.96 center") + " noenhanced textcolor rgb '#444444'\n";
     }
-    write_plot(out.file("ste_before_after"), ste);
+    conv.series.push_back(tr);
+    if (!tr.x.empty()) {
+        // The reference's objective, for scale: where the search started from.
+        Series ref{reference_name(s) + " (" + num(s.reference_objective_value, 6) + " µm)",
+                   {1.0, last},
+                   {s.reference_objective_value, s.reference_objective_value},
+                   "lines dt 2 lw 1.5 lc rgb '" + std::string(kBefore) + "'"};
+        conv.series.push_back(ref);
+    }
+    conv.extra = extra + "set xrange [0:" + num(last + 1, 9) + "]";
+    return conv;
+}
+
+PlotSpec ste_before_after_plot(const design::GearOptimizeSummary& s, const contact::MeshModel& model, bool mean_removed,
+                               const std::string& context) {
+    PlotSpec ste{plot_title(mean_removed ? "STE before and after, mean removed (the peak-to-peak compared)"
+                                         : "STE before and after",
+                            context),
+                 "pinion roll angle of pair 0 [deg]",
+                 mean_removed ? "STE − mean STE [µm]" : "STE [µm]",
+                 {},
+                 false,
+                 false,
+                 false,
+                 contact_zone_marks(model.geometry()),
+                 900,
+                 500};
+    auto series = [&](const contact::SteEvaluation& e, const contact::SteSummary& st, const std::string& name,
+                      const char* colour, const char* dash) {
+        SteCurve c = ste_curve(model, e);
+        if (mean_removed)
+            for (double& v : c.ste_um) v -= st.mean_um;
+        return Series{name + " (p-p " + num(st.peak_to_peak_um, 4) + " µm" +
+                          (mean_removed ? "" : ", mean " + num(st.mean_um, 4) + " µm") + ")",
+                      c.roll_deg, c.ste_um, "lines lw 2 " + std::string(dash) + "lc rgb '" + colour + "'"};
+    };
+    ste.series = {series(s.baseline, s.baseline_ste, "unmodified", kBefore, "")};
+    if (s.reference_source == "config")
+        ste.series.push_back(series(s.reference, s.reference_ste, "case relief", kReference, "dt 2 "));
+    ste.series.push_back(series(s.eval, s.ste, "optimized", kAfter, ""));
+    return ste;
+}
+
+PlotSpec harmonics_before_after_plot(const design::GearOptimizeSummary& s, const std::string& context) {
+    const bool ref = s.reference_source == "config";
+    const double width = ref ? 0.26 : 0.36;
+    PlotSpec spec{
+        plot_title("STE harmonics before and after", context),
+        "harmonic of the mesh frequency",
+        "amplitude [µm]",
+        {},
+        false,
+        false,
+        false,
+        "set boxwidth " + num(width, 3) + "\nset style fill solid 0.85 noborder\nset xtics 1\nset yrange [0:*]",
+        900,
+        450};
+    auto bars = [&](const contact::SteSummary& st, const std::string& name, const char* colour, double shift) {
+        Series b{name, {}, {}, "boxes lc rgb '" + std::string(colour) + "'"};
+        for (size_t j = 0; j < st.harmonics_um.size(); ++j)
+            b.x.push_back(double(j + 1) + shift), b.y.push_back(st.harmonics_um[j].amplitude);
+        return b;
+    };
+    spec.series.push_back(bars(s.baseline_ste, "unmodified", kBefore, ref ? -width : -0.5 * width));
+    if (ref) spec.series.push_back(bars(s.reference_ste, "case relief", kReference, 0.0));
+    spec.series.push_back(bars(s.ste, "optimized", kAfter, ref ? width : 0.5 * width));
+    return spec;
+}
+
+void write_optimize_plots(const OutputDir& out, const design::GearOptimizeSummary& s, const contact::MeshModel& model,
+                          const std::string& context) {
+    write_plot(out.file("convergence"), convergence_plot(s, context));
+    write_plot(out.file("ste_before_after"), ste_before_after_plot(s, model, false, context));
+    write_plot(out.file("ste_before_after_mean_removed"), ste_before_after_plot(s, model, true, context));
+    write_plot(out.file("harmonics_before_after"), harmonics_before_after_plot(s, context));
 }
 
 }  // namespace gearopt::io

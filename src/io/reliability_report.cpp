@@ -154,25 +154,30 @@ std::string reliability_samples_csv(const reliability::ReliabilitySummary& st) {
     return csv.str();
 }
 
-PlotSpec reliability_histogram_plot(const reliability::ReliabilitySummary& st) {
+PlotSpec reliability_histogram_plot(const reliability::ReliabilitySummary& st, const std::string& context) {
     const std::vector<double> pp = sampled_peak_to_peak(st);
     const int bins = std::max(5, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(pp.size())))));
     const double lo = std::min(st.min_um, st.nominal_um), hi = st.max_um;
     const double w = hi > lo ? (hi - lo) / bins : 1e-3;
-    Series hist{"samples (" + std::to_string(pp.size()) + ")", {}, {}, "boxes"};
+    Series hist{"samples (" + std::to_string(pp.size()) + ")", {}, {}, "boxes lc rgb '#1f77b4'"};
     std::vector<double> counts(bins, 0.0);
     for (double v : pp) counts[std::min(bins - 1, static_cast<int>((v - lo) / w))] += 1;
     for (int i = 0; i < bins; ++i) hist.x.push_back(lo + (i + 0.5) * w), hist.y.push_back(counts[i]);
-    Series fit{
-        "Gaussian fit (mean " + num(st.mean_um, 4) + ", std " + num(st.std_um, 3) + " um)", {}, {}, "lines lw 2"};
+    Series fit{"Gaussian fit (mean " + num(st.mean_um, 4) + " µm, std " + num(st.std_um, 3) + " µm)",
+               {},
+               {},
+               "lines lw 2 lc rgb '#d62728'"};
     for (int i = 0; i <= 200 && st.std_um > 0; ++i) {
         const double x = st.mean_um - 4 * st.std_um + 8 * st.std_um * i / 200.0;
         const double z = (x - st.mean_um) / st.std_um;
         fit.x.push_back(x);
         fit.y.push_back(static_cast<double>(pp.size()) * w * std::exp(-0.5 * z * z) / (st.std_um * std::sqrt(2 * kPi)));
     }
-    PlotSpec h{"STE peak to peak under manufacturing errors",
-               "STE peak to peak [um]",
+    const auto& t = st.options.tolerance;
+    PlotSpec h{plot_title("STE peak-to-peak under manufacturing errors (±" + num(t.mag_tol_um, 4) + " µm, ±" +
+                              num(t.roll_tol_deg, 4) + "° for " + num(100 * t.within, 4) + " % of the gears)",
+                          context),
+               "STE peak-to-peak [µm]",
                "samples per bin",
                {hist},
                false,
@@ -180,23 +185,23 @@ PlotSpec reliability_histogram_plot(const reliability::ReliabilitySummary& st) {
                false,
                "set style fill solid 0.5\nset boxwidth " + num(0.9 * w, 6) + "\nset arrow from " +
                    num(st.nominal_um, 8) + ", graph 0 to " + num(st.nominal_um, 8) +
-                   ", graph 1 nohead lw 2 dt 2\nset label 'nominal' at " + num(st.nominal_um, 8) +
-                   ", graph 0.95 offset 0.5,0",
+                   ", graph 1 nohead lw 2 dt 2\nset label 'nominal " + num(st.nominal_um, 5) + " µm' at " +
+                   num(st.nominal_um, 8) + ", graph 0.95 offset 0.5,0 noenhanced",
                900,
                500};
     if (!fit.x.empty()) h.series.push_back(fit);
     return h;
 }
 
-PlotSpec reliability_bands_plot(const reliability::ReliabilitySummary& st) {
-    Series emp{"empirical", {}, {}, "boxes"}, gau{"Gaussian fit", {}, {}, "boxes"};
-    std::string tics = "set xtics (";
+PlotSpec reliability_bands_plot(const reliability::ReliabilitySummary& st, const std::string& context) {
+    Series emp{"empirical", {}, {}, "boxes lc rgb '#1f77b4'"}, gau{"Gaussian fit", {}, {}, "boxes lc rgb '#ff7f0e'"};
+    std::string tics = "set xtics noenhanced (";
     for (std::size_t i = 0; i < st.bands.size(); ++i) {
         emp.x.push_back(i - 0.18), emp.y.push_back(100 * st.bands[i].probability_empirical);
         gau.x.push_back(i + 0.18), gau.y.push_back(100 * st.bands[i].probability_gaussian);
         tics += (i ? ", " : "") + gnuplot_single_quoted(st.bands[i].label) + " " + std::to_string(i);
     }
-    return {"Probability of the p-p increase bands (Table 6)",
+    return {plot_title("Probability of the p-p increase bands (the paper's Table 6)", context),
             "p-p increase over the nominal [%]",
             "probability [%]",
             {emp, gau},
@@ -208,16 +213,20 @@ PlotSpec reliability_bands_plot(const reliability::ReliabilitySummary& st) {
             500};
 }
 
-PlotSpec reliability_sensitivity_plot(const reliability::ReliabilitySummary& st) {
-    Series sens{"sqrt((d-^2 + d+^2)/2) at +-sigma", {}, {}, "boxes"};
+PlotSpec reliability_sensitivity_plot(const reliability::ReliabilitySummary& st, const std::string& context) {
+    // d₋, d₊: the p-p change when the parameter alone moves by −σ, +σ.
+    Series sens{"index √((d₋² + d₊²)/2): d₋, d₊ = p-p change at −σ, +σ of that parameter alone",
+                {},
+                {},
+                "boxes lc rgb '#1f77b4'"};
     std::string stics = "set xtics noenhanced rotate by -30 (";
     for (std::size_t i = 0; i < st.sensitivity.size(); ++i) {
         sens.x.push_back(static_cast<double>(i)), sens.y.push_back(st.sensitivity[i].index_um);
         stics += (i ? ", " : "") + gnuplot_single_quoted(st.sensitivity[i].parameter) + " " + std::to_string(i);
     }
-    return {"Sensitivity of the p-p to each tolerance (one at a time, +-sigma)",
+    return {plot_title("Sensitivity of the p-p to each tolerance (one at a time, ±σ)", context),
             "",
-            "p-p change [um]",
+            "p-p change [µm]",
             {sens},
             false,
             false,

@@ -3,6 +3,7 @@
 
 #include <gearopt/common/units.hpp>
 #include <gearopt/io/output.hpp>
+#include <gearopt/io/plot.hpp>
 
 #include "json_reports.hpp"
 
@@ -343,27 +344,85 @@ std::string ste_report(const contact::SteRunSummary& run) {
     return o.str();
 }
 
-PlotSpec ste_plot(const contact::SteRunSummary& run) {
+std::string contact_zone_marks(const PairGeometry& g) {
+    const double A = g.A, pb = g.p_b, end = A + pb;
+    if (!(pb > 0) || !(g.E > A)) return "";
+    const double tol = 1e-9 * pb;
+    auto deg = [&](double L) { return L / g.pinion.rb * kDegPerRad; };
+    // A point of the path as it falls in the cycle of pair 0: itself when inside, else shifted by base pitches.
+    auto fold = [&](double L) {
+        if (L >= A - tol && L <= end + tol) return L;
+        double f = A + std::fmod(L - A, pb);
+        return f < A ? f + pb : f;
+    };
+    auto pairs_at = [&](double L0) {
+        int n = 0;
+        for (int k = -8; k <= 8; ++k)
+            if (L0 + k * pb >= g.A && L0 + k * pb <= g.E) ++n;
+        return n;
+    };
+    std::vector<double> cuts{A, end};
+    for (int k = -8; k <= 8; ++k) {
+        const double L = g.E + k * pb;
+        if (L > A + tol && L < end - tol) cuts.push_back(L);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    std::ostringstream e;
+    int most = 0;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) most = std::max(most, pairs_at(0.5 * (cuts[i] + cuts[i + 1])));
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+        if (cuts[i + 1] - cuts[i] <= tol) continue;
+        const int n = pairs_at(0.5 * (cuts[i] + cuts[i + 1]));
+        const std::string name = n == 1 ? "single contact" : n == 2 ? "double contact" : std::to_string(n) + " pairs";
+        if (n == most && most > 1)
+            e << "set object rect from first " << num(deg(cuts[i]), 9) << ", graph 0 to first "
+              << num(deg(cuts[i + 1]), 9) << ", graph 1 fc rgb '#e8e8e8' fs solid 1.0 noborder behind\n";
+        e << "set label " << gnuplot_single_quoted(name) << " at first " << num(deg(0.5 * (cuts[i] + cuts[i + 1])), 9)
+          << ", graph 0.96 center noenhanced textcolor rgb '#555555'\n";
+    }
+    // A, B, C, D, E where they fall in the cycle; coinciding points share one line and label.
+    std::vector<std::pair<double, std::string>> points;
+    const std::pair<double, const char*> path[] = {{g.A, "A"}, {g.B, "B"}, {g.C, "C"}, {g.D, "D"}, {g.E, "E"}};
+    for (const auto& [L, name] : path) {
+        const double f = fold(L);
+        auto same =
+            std::find_if(points.begin(), points.end(), [&](const auto& p) { return std::abs(p.first - f) < 1e-6; });
+        if (same != points.end())
+            same->second += std::string(", ") + name;
+        else
+            points.push_back({f, name});
+    }
+    for (const auto& [L, name] : points)
+        e << "set arrow from first " << num(deg(L), 9) << ", graph 0 to first " << num(deg(L), 9)
+          << ", graph 1 nohead dt 3 lw 1.2 lc rgb '#444444'\nset label " << gnuplot_single_quoted(name) << " at first "
+          << num(deg(L), 9) << ", graph 0.04 offset 0.4,0 noenhanced textcolor rgb '#222222'\n";
+    return e.str();
+}
+
+PlotSpec ste_plot(const contact::SteRunSummary& run, const std::string& context) {
     const contact::MeshModel& model = *run.model;
     const contact::SteEvaluation& e = run.evaluation;
-    PlotSpec ste{"Static transmission error over one mesh cycle",
-                 "pinion roll angle [deg]",
-                 "STE on the line of action [um]",
+    PlotSpec ste{plot_title("Static transmission error over one mesh cycle", context),
+                 "pinion roll angle of pair 0 [deg]",
+                 "STE on the line of action [µm]",
                  {},
                  false,
                  false,
                  false,
-                 "",
+                 contact_zone_marks(model.geometry()),
                  900,
                  500};
     const SteCurve sc = ste_curve(model, e);
-    Series curve{"STE (p-p " + num(run.ste.peak_to_peak_um, 4) + " um)", sc.roll_deg, sc.ste_um, "lines lw 2"};
-    Series samples{std::to_string(e.positions.size()) + " mesh positions", {}, {}, "points pt 7 ps 0.5"};
+    Series curve{"STE (p-p " + num(run.ste.peak_to_peak_um, 4) + " µm)", sc.roll_deg, sc.ste_um,
+                 "lines lw 2 lc rgb '#1f77b4'"};
+    Series samples{
+        std::to_string(e.positions.size()) + " mesh positions", {}, {}, "points pt 7 ps 0.5 lc rgb '#1f77b4'"};
     for (size_t i = 0; i < e.positions.size(); ++i) {
         samples.x.push_back(model.pinion_roll(static_cast<int>(i)) * kDegPerRad);
         samples.y.push_back(e.positions[i].ste_um);
     }
-    Series located{"located profile ends, contact changes, extrema", {}, {}, "points pt 6 ps 1.2 lw 2"};
+    Series located{
+        "located profile ends, contact changes, extrema", {}, {}, "points pt 6 ps 1.2 lw 2 lc rgb '#d62728'"};
     for (const auto& p : e.curve_points)
         located.x.push_back(p.L0 / model.geometry().pinion.rb * kDegPerRad), located.y.push_back(1e3 * p.ste_mm);
     ste.series = {curve, samples};
@@ -371,17 +430,17 @@ PlotSpec ste_plot(const contact::SteRunSummary& run) {
     return ste;
 }
 
-PlotSpec load_sharing_plot(const contact::SteRunSummary& run) {
+PlotSpec load_sharing_plot(const contact::SteRunSummary& run, const std::string& context) {
     const contact::MeshModel& model = *run.model;
     const contact::SteEvaluation& e = run.evaluation;
-    PlotSpec load{"Load sharing",
+    PlotSpec load{plot_title("Load sharing", context),
                   "pinion roll angle of pair 0 [deg]",
                   "share of the load T1/r_b1",
                   {},
                   false,
                   false,
                   false,
-                  "set yrange [0:1.05]",
+                  contact_zone_marks(model.geometry()) + "set yrange [0:1.1]",
                   900,
                   500};
     std::map<int, Series> pairs;
@@ -399,18 +458,18 @@ PlotSpec load_sharing_plot(const contact::SteRunSummary& run) {
     return load;
 }
 
-PlotSpec ste_spectrum_plot(const contact::SteRunSummary& run) {
-    PlotSpec spec{"STE spectrum",
+PlotSpec ste_spectrum_plot(const contact::SteRunSummary& run, const std::string& context) {
+    PlotSpec spec{plot_title("STE spectrum", context),
                   "harmonic of the mesh frequency",
-                  "amplitude [um]",
+                  "amplitude [µm]",
                   {},
                   false,
                   false,
                   false,
-                  "set boxwidth 0.6\nset style fill solid 0.7\nset xtics 1",
+                  "set boxwidth 0.6\nset style fill solid 0.7\nset xtics 1\nset yrange [0:*]",
                   900,
                   500};
-    Series bars{"STE harmonics", {}, {}, "boxes"};
+    Series bars{"STE harmonics", {}, {}, "boxes lc rgb '#1f77b4'"};
     const auto& h = run.ste.harmonics_um;
     for (size_t j = 0; j < h.size(); ++j) bars.x.push_back(j + 1.0), bars.y.push_back(h[j].amplitude);
     spec.series.push_back(bars);

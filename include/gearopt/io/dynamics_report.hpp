@@ -7,6 +7,7 @@
 #include <gearopt/dynamics/run.hpp>
 #include <gearopt/dynamics/sweep.hpp>
 #include <gearopt/io/config.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/plot.hpp>
 
 #include <string>
@@ -33,10 +34,21 @@ std::string dynamics_report(const dyn::DynamicsSummary& s);
 
 /// Amplitude–frequency diagram: max and min of x̄ = x/b against Ω for every design and sweep on the
 /// same axes, period ≥ 2 points marked, contact-loss regions shaded.
-PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& s);
+/// The top axis gives the pinion speed and the mesh frequency of the first design (speed_axis).
+PlotSpec amplitude_frequency_plot(const dyn::DynamicsSummary& s, const std::string& context = "");
+/// Omega of the first design as pinion speed [rpm] and mesh frequency [Hz]: f = Omega omega_n / 2 pi,
+/// n1 = 60 f / z1.
+SecondaryAxis speed_axis(const dyn::DynamicsSummary& s);
 /// Mesh stiffness over one mesh cycle: the samples and the truncated Fourier series of each design.
-PlotSpec mesh_stiffness_plot(const dyn::DynamicsSummary& s);
+PlotSpec mesh_stiffness_plot(const dyn::DynamicsSummary& s, const std::string& context = "");
 /// Spectrum of the mesh stiffness: k_j/k0 of each design.
-PlotSpec stiffness_spectrum_plot(const dyn::DynamicsSummary& s);
+PlotSpec stiffness_spectrum_plot(const dyn::DynamicsSummary& s, const std::string& context = "");
+
+/// The dynamic-check section (the plots of `gearopt dynamics` in `dir` and the tables); also part of the
+/// optimize report.
+std::vector<HtmlSection> dynamics_html_sections(const dyn::DynamicsSummary& s, const std::filesystem::path& dir);
+/// report.html of `gearopt dynamics`.
+HtmlReport dynamics_html_report(const dyn::DynamicsSummary& s, const CaseConfig& config,
+                                const std::filesystem::path& dir, const std::string& command_line);
 
 }  // namespace gearopt::io

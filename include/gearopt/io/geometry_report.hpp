@@ -5,6 +5,8 @@
 
 #include <gearopt/geometry/relief.hpp>
 #include <gearopt/geometry/run.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/plot.hpp>
 
 #include <string>
@@ -26,5 +28,10 @@ PlotSpec kchart_plot(const std::vector<KChartPoint>& points, std::string title);
 
 /// The teeth in mesh at the operating pitch point (pinion blue, gear red, the pitch point marked).
 PlotSpec mesh_plot(const GeometrySummary& s);
+
+/// report.html of `gearopt geometry`: the calculation sheet, the relief in drawing units, the K-charts and
+/// the teeth in mesh (the SVGs in `dir`).
+HtmlReport geometry_html_report(const GeometrySummary& s, const CaseConfig& config, const std::filesystem::path& dir,
+                                const std::string& command_line);
 
 }  // namespace gearopt::io

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <gearopt/contact/harris.hpp>
+#include <gearopt/io/config.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/plot.hpp>
 
 #include <string>
@@ -20,7 +22,13 @@ std::string harris_json_text(const contact::HarrisSummary& s, const std::string&
 std::string harris_csv(const contact::HarrisSummary& s);
 
 /// Peak-to-peak against torque [N m], one line per design, the design torque marked.
-PlotSpec harris_plot(const contact::HarrisSummary& s);
+PlotSpec harris_plot(const contact::HarrisSummary& s, const std::string& context = "");
+
+/// The Harris-map section (plot harris.svg in `dir` and the tables); also part of the optimize report.
+std::vector<HtmlSection> harris_html_sections(const contact::HarrisSummary& s, const std::filesystem::path& dir);
+/// report.html of `gearopt harris`.
+HtmlReport harris_html_report(const contact::HarrisSummary& s, const CaseConfig& config,
+                              const std::filesystem::path& dir, const std::string& command_line);
 
 /// The printed table: peak-to-peak of every design at every level, then each design's minimum and maximum.
 std::string harris_table(const contact::HarrisSummary& s);

@@ -6,9 +6,12 @@
 #include <gearopt/design/gear_optimize.hpp>
 #include <gearopt/geometry/gear.hpp>
 #include <gearopt/io/config.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/output.hpp>
+#include <gearopt/io/plot.hpp>
 
 #include <string>
+#include <vector>
 
 namespace gearopt::io {
 
@@ -33,7 +36,35 @@ std::string optimize_report(const design::GearOptimizeSummary& s, const design::
 /// history.csv: one row per GA generation (empty table without a GA).
 std::string optimize_history_csv(const opt::OptimizeSummary& r);
 
-/// convergence.svg (best exact value against exact evaluations) and ste_before_after.svg.
-void write_optimize_plots(const OutputDir& out, const design::GearOptimizeSummary& s, const contact::MeshModel& model);
+/// A phase of the run as the convergence plot shades it: exact evaluations (first, last] of the trace.
+struct OptimizePhase {
+    std::string name;
+    std::size_t first = 0, last = 0;
+};
+/// The phases of a run in order (the pipeline's GA screening, CMA-ES, basin hopping and polish; a GA and
+/// its polish), from the evaluation counts of its summary.
+std::vector<OptimizePhase> optimize_phases(const opt::OptimizeSummary& r);
+
+/// The plots of `gearopt optimize`; `context` is the title's second line (io::case_context).
+/// Best exact objective against exact evaluations (log axis), the phases shaded, the reference's objective.
+PlotSpec convergence_plot(const design::GearOptimizeSummary& s, const std::string& context = "");
+/// STE of the unmodified pair, the case's relief (if any) and the optimum over one mesh cycle, the contact
+/// zones and the points A–E marked; `mean_removed` subtracts each curve's mean, so the peak-to-peaks compare.
+PlotSpec ste_before_after_plot(const design::GearOptimizeSummary& s, const contact::MeshModel& model, bool mean_removed,
+                               const std::string& context = "");
+/// The STE harmonics of the same designs side by side.
+PlotSpec harmonics_before_after_plot(const design::GearOptimizeSummary& s, const std::string& context = "");
+
+/// report.html of `gearopt optimize`: the result, the optimum in drawing units, STE and harmonics before and
+/// after, the K-charts, the convergence with its phases and the search details, then `checks` (sections of
+/// the analyses run with the optimum: reliability, Harris map, dynamics), the calculation sheet and the files.
+/// `dir` holds the run's SVG files (the staging folder).
+HtmlReport optimize_html_report(const design::GearOptimizeSummary& s, const design::GearOptimizeOptions& o,
+                                const Case& c, const std::filesystem::path& dir, const std::string& command_line,
+                                double wall_s, std::vector<HtmlSection> checks = {});
+
+/// convergence.svg, ste_before_after.svg, ste_before_after_mean_removed.svg and harmonics_before_after.svg.
+void write_optimize_plots(const OutputDir& out, const design::GearOptimizeSummary& s, const contact::MeshModel& model,
+                          const std::string& context = "");
 
 }  // namespace gearopt::io

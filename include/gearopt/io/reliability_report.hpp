@@ -6,6 +6,7 @@
 
 #include <gearopt/geometry/relief.hpp>
 #include <gearopt/io/config.hpp>
+#include <gearopt/io/html_report.hpp>
 #include <gearopt/io/plot.hpp>
 #include <gearopt/reliability/monte_carlo.hpp>
 
@@ -41,10 +42,18 @@ std::string reliability_json_text(const reliability::ReliabilitySummary& s, cons
 std::string reliability_samples_csv(const reliability::ReliabilitySummary& s);
 
 /// Histogram of the sampled p-p with the Gaussian fit scaled to counts, the nominal marked.
-PlotSpec reliability_histogram_plot(const reliability::ReliabilitySummary& s);
+PlotSpec reliability_histogram_plot(const reliability::ReliabilitySummary& s, const std::string& context = "");
 /// Probabilities of the Table-6 bands, empirical and Gaussian fit.
-PlotSpec reliability_bands_plot(const reliability::ReliabilitySummary& s);
+PlotSpec reliability_bands_plot(const reliability::ReliabilitySummary& s, const std::string& context = "");
 /// One-at-a-time sensitivity index of each quantity.
-PlotSpec reliability_sensitivity_plot(const reliability::ReliabilitySummary& s);
+PlotSpec reliability_sensitivity_plot(const reliability::ReliabilitySummary& s, const std::string& context = "");
+
+/// The reliability section (the plots histogram.svg, bands.svg, sensitivity.svg in `dir` and the tables);
+/// also part of the optimize report.
+std::vector<HtmlSection> reliability_html_sections(const reliability::ReliabilitySummary& s,
+                                                   const std::filesystem::path& dir);
+/// report.html of `gearopt reliability`.
+HtmlReport reliability_html_report(const reliability::ReliabilitySummary& s, const ReliabilityInput& in,
+                                   const std::filesystem::path& dir, const std::string& command_line);
 
 }  // namespace gearopt::io
