@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs gearopt's build and run dependencies from Debian 12 packages. Idempotent: packages that
-# are already present are skipped by apt-get, and the package index is refreshed only when a package
-# is missing.
+# Installs gearopt's build and run dependencies from Debian 12 packages (chromium: CI renders the
+# report.html of a run headless, scripts/check_report.sh; a reader opens it in any browser). Idempotent:
+# packages that are already present are skipped by apt-get, and the package index is refreshed only when a
+# package is missing.
 set -euo pipefail
 
 packages=(
@@ -9,6 +10,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libsuitesparse-dev libfftw3-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   gnuplot-nox libopenblas0-pthread
+  chromium fonts-dejavu-core
   libpagmo-dev python3 python3-numpy python3-sklearn
 )
 
