@@ -29,7 +29,7 @@ th, td { border: 1px solid #c8c8c8; padding: 0.2em 0.55em; vertical-align: top; 
 th { background: #f0f0f0; text-align: left; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 table.facts td:first-child { color: #555; white-space: nowrap; }
-pre { background: #f7f7f7; border: 1px solid #e0e0e0; padding: 0.6em; font-size: 0.78em; overflow-x: auto;
+pre { background: #f7f7f7; border: 1px solid #e0e0e0; padding: 0.6em; font-size: 0.82em; overflow-x: auto;
       line-height: 1.25; }
 figure { margin: 1em 0 1.5em 0; break-inside: avoid; page-break-inside: avoid; }
 figure img { display: block; max-width: 100%; height: auto; border: 1px solid #eee; }

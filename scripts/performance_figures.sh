@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Re-measures the figures quoted in README.md (all of them except the optimizer-benchmark tables and
-# notes of its Performance section, which come from `gearopt bench`; see the README there) and prints
-# each one under the command that produced it, one section per README paragraph or table (the slow ones
+# Re-measures the figures quoted in docs/performance.md (all of them; the optimizer-benchmark tables of
+# docs/optimizer.md come from `gearopt bench`, with their commands there) and prints each one under the
+# command that produced it, one section per paragraph or table of docs/performance.md (the slow ones
 # last), so the two are easy to compare.
 #
-# Usage (from anywhere; it works in the repository root): scripts/readme_figures.sh [--quick]
+# Usage (from anywhere; it works in the repository root): scripts/performance_figures.sh [--quick]
 #   --quick  skips the slow sections (marked [slow]: the 10-seed GA runs, the 16-sample robust variant,
 #            the fuzz run, bench_evaluator, the Kriging cross-check), about 0.5-1 min instead of about 4-15
 #            (2-core machine; 32 s and 267 s in the latest runs, load average about 4).
@@ -25,12 +25,12 @@ for arg in "$@"; do
   case $arg in
     --quick) quick=1 ;;
     -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
-    *) echo "readme_figures.sh: unknown argument '$arg' (use --quick or --help)" >&2; exit 1 ;;
+    *) echo "performance_figures.sh: unknown argument '$arg' (use --quick or --help)" >&2; exit 1 ;;
   esac
 done
 
 bin=build/release/gearopt
-[[ -x $bin ]] || { echo "readme_figures.sh: $bin not found: build it first (cmake --build --preset release --target gearopt)" >&2; exit 1; }
+[[ -x $bin ]] || { echo "performance_figures.sh: $bin not found: build it first (cmake --build --preset release --target gearopt)" >&2; exit 1; }
 W=$(mktemp -d "${TMPDIR:-/tmp}/readme-figures.XXXXXX")
 trap 'rm -rf "$W"' EXIT
 export GEAROPT_CACHE_DIR=${GEAROPT_CACHE_DIR:-$W/cache}
@@ -46,7 +46,7 @@ run() {
   local shown="$*"; shown=${shown//$bin/gearopt}; shown=${shown//$W\//OUT/}
   printf '$ %s\n' "$shown"
   if ! "$@" >"$W/$name.log" 2>&1; then
-    echo "readme_figures.sh: the command failed; its output:" >&2; cat "$W/$name.log" >&2; exit 1
+    echo "performance_figures.sh: the command failed; its output:" >&2; cat "$W/$name.log" >&2; exit 1
   fi
 }
 # pick NAME REGEX: the lines of OUT/NAME.log that match (extended regex), indented.
@@ -93,7 +93,7 @@ pick rel 'sigma|p-p \[um\]|better than nominal|^  (<0|[0-9]+-[0-9]+|>100) |^  [a
 
 section "Previous default (PREV_D: configs/paper_case_d.toml with [optimizer] hop_fraction = 0, no basin hopping), for the comparisons"
 sed 's/^budget = 1000 /hop_fraction = 0\nbudget = 1000 /' configs/paper_case_d.toml >"$W/prev_d.toml"
-grep -q '^hop_fraction = 0$' "$W/prev_d.toml" || { echo "readme_figures.sh: could not set hop_fraction = 0" >&2; exit 1; }
+grep -q '^hop_fraction = 0$' "$W/prev_d.toml" || { echo "performance_figures.sh: could not set hop_fraction = 0" >&2; exit 1; }
 run opt_prev "$bin" optimize "$W/prev_d.toml" --seed 1 --out "$W/PREV_D"
 pick opt_prev '^pipeline:|p-p \[um\]|objective '
 run rel_prev "$bin" reliability "$W/PREV_D/result.json" --samples 100 --out "$W/rel_prev"
@@ -128,7 +128,7 @@ done
 
 if slow "Robust design with 16 samples (configs/paper_case_d_robust.toml with [robust] samples = 16)"; then
   sed 's/^samples = 32 /samples = 16 /' configs/paper_case_d_robust.toml >"$W/robust16.toml"
-  grep -q '^samples = 16 ' "$W/robust16.toml" || { echo "readme_figures.sh: could not set samples = 16" >&2; exit 1; }
+  grep -q '^samples = 16 ' "$W/robust16.toml" || { echo "performance_figures.sh: could not set samples = 16" >&2; exit 1; }
   run rob16 "$bin" optimize "$W/robust16.toml" --out "$W/ROBUST16"
   pick rob16 'p-p \[um\]|objective '
   for s in 2000 3000; do
