@@ -27,11 +27,10 @@ io::HtmlReport bench_html_report(const BenchSummary& s, const BenchFacts& facts,
                             "over the seeds, per method."),
           HtmlBlock::paragraph("Median [q25, q75] relative error in % at exact-evaluation budgets:"),
           HtmlBlock::preformatted(tables.evals)}});
-    r.sections.push_back(
-        {"Error against wall time",
-         {HtmlBlock::figure(dir / "error_vs_seconds.svg", "The same against wall time."),
-          HtmlBlock::paragraph("Median [q25, q75] relative error in % at wall times:"),
-          HtmlBlock::preformatted(tables.time)}});
+    r.sections.push_back({"Error against wall time",
+                          {HtmlBlock::figure(dir / "error_vs_seconds.svg", "The same against wall time."),
+                           HtmlBlock::paragraph("Median [q25, q75] relative error in % at wall times:"),
+                           HtmlBlock::preformatted(tables.time)}});
     io::HtmlSection targets{"Evaluations and seconds to the targets",
                             {HtmlBlock::preformatted(tables.target), HtmlBlock::preformatted(break_even_text(s))}};
     for (const auto& [m, why] : s.skipped) targets.blocks.push_back(HtmlBlock::warning("skipped " + m + ": " + why));

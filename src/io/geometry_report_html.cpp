@@ -13,7 +13,8 @@ HtmlReport geometry_html_report(const GeometrySummary& s, const CaseConfig& conf
     r.subtitle = case_context(config, config.pair.torque_Nmm);
     r.facts = run_facts(command_line, {{"case file", absolute_path(config.path)}});
     r.warnings = s.geometry.warnings;
-    r.sections.push_back({"Calculation sheet", {HtmlBlock::preformatted(calculation_sheet(s.geometry, s.relief, config.title))}});
+    r.sections.push_back(
+        {"Calculation sheet", {HtmlBlock::preformatted(calculation_sheet(s.geometry, s.relief, config.title))}});
     r.sections.push_back(
         {"Relief",
          {HtmlBlock::table_of(relief_drawing_table(s.relief, s.geometry, "The relief shown")),

@@ -17,12 +17,14 @@ std::vector<HtmlSection> harris_html_sections(const contact::HarrisSummary& s, c
         for (const auto& d : s.designs) row.push_back(decimals(d.levels[i].peak_to_peak_um, 4));
         t.rows.push_back(row);
     }
-    HtmlTable m{"Smallest and largest peak-to-peak of each design", {"design", "source", "smallest", "at", "largest", "at"},
+    HtmlTable m{"Smallest and largest peak-to-peak of each design",
+                {"design", "source", "smallest", "at", "largest", "at"},
                 {}};
     for (const auto& d : s.designs) {
         const auto &lo = d.levels[d.min_level], &hi = d.levels[d.max_level];
-        m.rows.push_back({d.name, d.source, decimals(lo.peak_to_peak_um, 4) + " µm", decimals(1e-3 * lo.torque_Nmm, 2) + " N·m",
-                          decimals(hi.peak_to_peak_um, 4) + " µm", decimals(1e-3 * hi.torque_Nmm, 2) + " N·m"});
+        m.rows.push_back({d.name, d.source, decimals(lo.peak_to_peak_um, 4) + " µm",
+                          decimals(1e-3 * lo.torque_Nmm, 2) + " N·m", decimals(hi.peak_to_peak_um, 4) + " µm",
+                          decimals(1e-3 * hi.torque_Nmm, 2) + " N·m"});
     }
     std::vector<HtmlSection> out;
     out.push_back({"Harris map: peak-to-peak against load",
@@ -34,8 +36,8 @@ std::vector<HtmlSection> harris_html_sections(const contact::HarrisSummary& s, c
     return out;
 }
 
-HtmlReport harris_html_report(const contact::HarrisSummary& s, const CaseConfig& config, const std::filesystem::path& dir,
-                              const std::string& command_line) {
+HtmlReport harris_html_report(const contact::HarrisSummary& s, const CaseConfig& config,
+                              const std::filesystem::path& dir, const std::string& command_line) {
     HtmlReport r;
     r.title = "gearopt harris: STE against load";
     r.subtitle = case_context(config, s.design_torque_Nmm);

@@ -122,24 +122,32 @@ void write_table(std::ostringstream& o, const HtmlTable& t, const char* css_clas
 
 void write_block(std::ostringstream& o, const HtmlBlock& b) {
     switch (b.kind) {
-    case HtmlBlock::Kind::paragraph: o << "<p>" << html_escape(b.text) << "</p>\n"; break;
-    case HtmlBlock::Kind::preformatted: o << "<pre>" << html_escape(b.text) << "</pre>\n"; break;
-    case HtmlBlock::Kind::warning: o << "<p class=\"warning\">" << html_escape(b.text) << "</p>\n"; break;
-    case HtmlBlock::Kind::table: write_table(o, b.table); break;
-    case HtmlBlock::Kind::figure: {
-        std::string svg;
-        o << "<figure>\n";
-        if (read_file(b.svg, svg) && svg.find("</svg>") != std::string::npos)
-            o << "<img alt=\"" << html_escape(b.text) << "\"" << view_box_size(svg)
-              << " src=\"data:image/svg+xml;base64," << base64(svg) << "\">\n";
-        else
-            o << "<div class=\"missing\">" << html_escape(b.svg.filename().string())
-              << " was not drawn (gnuplot missing or failed); its script " << html_escape(b.svg.stem().string())
-              << ".gp is in the run's folder.</div>\n";
-        o << "<figcaption>" << html_escape(b.text) << " <i>(" << html_escape(b.svg.filename().string())
-          << ")</i></figcaption>\n</figure>\n";
-        break;
-    }
+        case HtmlBlock::Kind::paragraph:
+            o << "<p>" << html_escape(b.text) << "</p>\n";
+            break;
+        case HtmlBlock::Kind::preformatted:
+            o << "<pre>" << html_escape(b.text) << "</pre>\n";
+            break;
+        case HtmlBlock::Kind::warning:
+            o << "<p class=\"warning\">" << html_escape(b.text) << "</p>\n";
+            break;
+        case HtmlBlock::Kind::table:
+            write_table(o, b.table);
+            break;
+        case HtmlBlock::Kind::figure: {
+            std::string svg;
+            o << "<figure>\n";
+            if (read_file(b.svg, svg) && svg.find("</svg>") != std::string::npos)
+                o << "<img alt=\"" << html_escape(b.text) << "\"" << view_box_size(svg)
+                  << " src=\"data:image/svg+xml;base64," << base64(svg) << "\">\n";
+            else
+                o << "<div class=\"missing\">" << html_escape(b.svg.filename().string())
+                  << " was not drawn (gnuplot missing or failed); its script " << html_escape(b.svg.stem().string())
+                  << ".gp is in the run's folder.</div>\n";
+            o << "<figcaption>" << html_escape(b.text) << " <i>(" << html_escape(b.svg.filename().string())
+              << ")</i></figcaption>\n</figure>\n";
+            break;
+        }
     }
 }
 
@@ -164,12 +172,23 @@ std::string html_escape(const std::string& text) {
     s.reserve(text.size());
     for (char ch : text) {
         switch (ch) {
-        case '&': s += "&amp;"; break;
-        case '<': s += "&lt;"; break;
-        case '>': s += "&gt;"; break;
-        case '"': s += "&quot;"; break;
-        case '\'': s += "&#39;"; break;
-        default: s += ch;
+            case '&':
+                s += "&amp;";
+                break;
+            case '<':
+                s += "&lt;";
+                break;
+            case '>':
+                s += "&gt;";
+                break;
+            case '"':
+                s += "&quot;";
+                break;
+            case '\'':
+                s += "&#39;";
+                break;
+            default:
+                s += ch;
         }
     }
     return s;

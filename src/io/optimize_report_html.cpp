@@ -28,11 +28,11 @@ double best_after(const opt::OptimizeSummary& r, std::size_t evaluations) {
 HtmlSection result_section(const design::GearOptimizeSummary& s, const design::GearOptimizeOptions& o,
                            const PairGeometry& g, double wall_s) {
     const bool config = s.reference_source == "config";
-    HtmlTable pp{"STE peak-to-peak (of the continuous curve) at the design torque", {"design", "peak-to-peak", "mean",
-                                                                                     "reduction vs unmodified"},
+    HtmlTable pp{"STE peak-to-peak (of the continuous curve) at the design torque",
+                 {"design", "peak-to-peak", "mean", "reduction vs unmodified"},
                  {}};
-    pp.rows.push_back(
-        {"unmodified", decimals(s.baseline_ste.peak_to_peak_um, 4) + " µm", decimals(s.baseline_ste.mean_um, 4) + " µm", "–"});
+    pp.rows.push_back({"unmodified", decimals(s.baseline_ste.peak_to_peak_um, 4) + " µm",
+                       decimals(s.baseline_ste.mean_um, 4) + " µm", "–"});
     if (config) {
         const double red = 100.0 * (1.0 - s.reference_ste.peak_to_peak_um / s.baseline_ste.peak_to_peak_um);
         pp.rows.push_back({"case relief", decimals(s.reference_ste.peak_to_peak_um, 4) + " µm",
@@ -47,20 +47,26 @@ HtmlSection result_section(const design::GearOptimizeSummary& s, const design::G
     run.rows.push_back({"objective of the optimum", decimals(s.objective_value, 6) + " µm"});
     run.rows.push_back({std::string("objective of the reference (") + (config ? "case relief" : "unmodified") + ")",
                         decimals(s.reference_objective_value, 6) + " µm"});
-    run.rows.push_back({"objective reduction vs the reference", decimals(s.objective_reduction_vs_reference_percent, 2) + " %"});
-    if (config) run.rows.push_back({"peak-to-peak reduction vs the case relief", decimals(s.reduction_vs_reference_percent, 2) + " %"});
-    run.rows.push_back({"optimizer", (pipeline ? std::string("pipeline") : opt::to_string(o.optimize.strategy) + " GA") +
-                                         (r.polished ? " + " + r.polish_used + " polish" : "")});
+    run.rows.push_back(
+        {"objective reduction vs the reference", decimals(s.objective_reduction_vs_reference_percent, 2) + " %"});
+    if (config)
+        run.rows.push_back(
+            {"peak-to-peak reduction vs the case relief", decimals(s.reduction_vs_reference_percent, 2) + " %"});
+    run.rows.push_back(
+        {"optimizer", (pipeline ? std::string("pipeline") : opt::to_string(o.optimize.strategy) + " GA") +
+                          (r.polished ? " + " + r.polish_used + " polish" : "")});
     run.rows.push_back({"seed", std::to_string(s.seed)});
     run.rows.push_back({"exact evaluations", count(s.exact_evaluations)});
-    run.rows.push_back({"exact STE evaluations (robust and load-range objectives count each sample)", count(s.ste_evaluations)});
+    run.rows.push_back(
+        {"exact STE evaluations (robust and load-range objectives count each sample)", count(s.ste_evaluations)});
     run.rows.push_back({"wall time", decimals(wall_s, 1) + " s"});
     run.rows.push_back({"design torque", decimals(1e-3 * o.torque_Nmm, 3) + " N·m"});
     run.rows.push_back({"largest relief magnitude searched", decimals(o.max_magnitude_um, 1) + " µm"});
     HtmlSection sec{"Result", {HtmlBlock::table_of(pp), HtmlBlock::table_of(run)}};
     if (!s.reference_in_search_range)
-        sec.blocks.push_back(HtmlBlock::warning("The case's relief lies outside the search range (magnitudes up to "
-                                                "[optimizer] max_magnitude_um), so the optimum need not beat it."));
+        sec.blocks.push_back(
+            HtmlBlock::warning("The case's relief lies outside the search range (magnitudes up to "
+                               "[optimizer] max_magnitude_um), so the optimum need not beat it."));
     else if (config && s.objective_value > s.reference_objective_value)
         sec.blocks.push_back(HtmlBlock::warning(
             "The optimum does not improve on the case's relief (a longer run or another seed may)."));
@@ -75,8 +81,8 @@ HtmlSection result_section(const design::GearOptimizeSummary& s, const design::G
         sec.blocks.push_back(HtmlBlock::table_of(rb));
     }
     if (s.level_pp && !s.level_pp->empty()) {
-        HtmlTable lr{"Load-range objective: the optimum's peak-to-peak at each level", {"torque", "of the design torque",
-                                                                                       "peak-to-peak"},
+        HtmlTable lr{"Load-range objective: the optimum's peak-to-peak at each level",
+                     {"torque", "of the design torque", "peak-to-peak"},
                      {}};
         for (std::size_t i = 0; i < s.level_pp->size() && i < s.level_torques_Nmm.size(); ++i)
             lr.rows.push_back({decimals(1e-3 * s.level_torques_Nmm[i], 2) + " N·m",
@@ -90,8 +96,8 @@ HtmlSection result_section(const design::GearOptimizeSummary& s, const design::G
 
 HtmlSection search_section(const design::GearOptimizeSummary& s, const std::filesystem::path& dir) {
     const opt::OptimizeSummary& r = s.run;
-    HtmlTable ph{"Phases (exact evaluations in order)", {"phase", "exact evaluations", "from", "to", "best at its end"},
-                 {}};
+    HtmlTable ph{
+        "Phases (exact evaluations in order)", {"phase", "exact evaluations", "from", "to", "best at its end"}, {}};
     for (const OptimizePhase& p : optimize_phases(r))
         ph.rows.push_back({p.name, count(p.last - p.first), count(p.first + 1), count(p.last),
                            std::isfinite(best_after(r, p.last)) ? decimals(best_after(r, p.last), 6) + " µm" : "–"});
@@ -159,10 +165,11 @@ HtmlReport optimize_html_report(const design::GearOptimizeSummary& s, const desi
     r.sections.push_back(design);
     r.sections.push_back(
         {"STE before and after",
-         {HtmlBlock::figure(dir / "ste_before_after.svg",
-                            "STE over one mesh cycle against the roll angle of pair 0. Shaded: the zone with more pairs "
-                            "on the theoretical path of contact; dotted lines: the points A–E of the path where they "
-                            "fall in this cycle (E − p_b, where the pair ahead leaves, shares B's line)."),
+         {HtmlBlock::figure(
+              dir / "ste_before_after.svg",
+              "STE over one mesh cycle against the roll angle of pair 0. Shaded: the zone with more pairs "
+              "on the theoretical path of contact; dotted lines: the points A–E of the path where they "
+              "fall in this cycle (E − p_b, where the pair ahead leaves, shares B's line)."),
           HtmlBlock::figure(dir / "ste_before_after_mean_removed.svg",
                             "The same curves, each less its mean: the peak-to-peaks compare on one scale.")}});
     r.sections.push_back(harmonics_section(s, dir));
@@ -171,7 +178,8 @@ HtmlReport optimize_html_report(const design::GearOptimizeSummary& s, const desi
          {HtmlBlock::figure(dir / "modification_pinion.svg",
                             "Pinion: relief against the diameter, as a drawing gives it, with the tolerance band "
                             "(modification_pinion.csv is the table)."),
-          HtmlBlock::figure(dir / "modification_gear.svg", "Gear: relief against the diameter, with the tolerance band."),
+          HtmlBlock::figure(dir / "modification_gear.svg",
+                            "Gear: relief against the diameter, with the tolerance band."),
           HtmlBlock::figure(dir / "kchart.svg",
                             "Both flanks against the roll angle (deviation from the involute; the gear dashed).")}});
     r.sections.push_back(search_section(s, dir));

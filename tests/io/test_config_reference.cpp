@@ -29,7 +29,7 @@ struct Row {
 
 /// The reference's rows: per table (a heading may name several, "`[pinion]` and `[gear]`"), per key.
 std::map<std::string, std::map<std::string, Row>> reference_rows(const std::string& text,
-                                                                  std::set<std::string>& headed) {
+                                                                 std::set<std::string>& headed) {
     std::map<std::string, std::map<std::string, Row>> rows;
     std::vector<std::string> tables;
     std::istringstream in(text);
@@ -124,8 +124,9 @@ TEST_CASE("docs/configuration.md names every key the case readers accept, with i
                               with_every_section(test::read_file(test::source_path("configs/paper_case_d.toml")))));
     reads.push_back(tmp.write("every_section_drawing.toml",
                               with_every_section(test::read_file(test::source_path("configs/drawing_23x47.toml")))));
-    reads.push_back(tmp.write(
-        "load_range.toml", test::read_file(test::source_path("configs/paper_case_d_load_range.toml")) + "\n[robust]\n"));
+    reads.push_back(
+        tmp.write("load_range.toml",
+                  test::read_file(test::source_path("configs/paper_case_d_load_range.toml")) + "\n[robust]\n"));
 
     struct Seen {
         std::string kind, rule;

@@ -34,7 +34,10 @@ TEST_CASE("report.html escapes every text and embeds the SVG as a data URI", "[i
     CHECK_THAT(html, Contains("x &lt; y"));
     CHECK_THAT(html, Contains("alt=\"cap &quot;q&quot;\" width=\"640\" height=\"480\""));
     // base64 of the file (62 bytes: one '=' of padding)
-    CHECK_THAT(html, Contains("src=\"data:image/svg+xml;base64,PHN2ZyB2aWV3Qm94PSIwIDAgNjQwIDQ4MCI+PHRleHQ+c3ZndGV4dDQyPC90ZXh0Pjwvc3ZnPgo=\""));
+    CHECK_THAT(
+        html,
+        Contains("src=\"data:image/"
+                 "svg+xml;base64,PHN2ZyB2aWV3Qm94PSIwIDAgNjQwIDQ4MCI+PHRleHQ+c3ZndGV4dDQyPC90ZXh0Pjwvc3ZnPgo=\""));
     CHECK_THAT(html, Contains("missing.svg was not drawn"));
     CHECK(html.find("<script") == std::string::npos);
     CHECK(html.find("svgtext42") == std::string::npos);  // only inside the encoded SVG
@@ -63,8 +66,8 @@ TEST_CASE("log-axis tics at round values, enough of them, and linear tics at 1, 
 
 TEST_CASE("a plot's legends are literal and its units are written as such", "[io][plot]") {
     test::TempDir tmp;
-    io::PlotSpec p{io::plot_title("STE", "case_d.toml — T = 470 N·m"), "x", "STE [µm]", {}, false, false, true, "", 400,
-                   300};
+    io::PlotSpec p{
+        io::plot_title("STE", "case_d.toml — T = 470 N·m"), "x", "STE [µm]", {}, false, false, true, "", 400, 300};
     p.series.push_back({"runs/result_1.json", {1, 2, 3}, {1.4, 5, 11.3}});
     p.series.push_back({"k_j", {1, 2}, {2, 3}, "lines", {}, true});
     io::write_plot(tmp.path / "p", p);

@@ -63,7 +63,8 @@ void write_html_report(const std::filesystem::path& path, const HtmlReport& repo
 
 /// The section that lists the run's files: each (name, what it holds) whose file exists in `dir`, in order,
 /// with report.html itself last.
-HtmlSection files_section(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& files);
+HtmlSection files_section(const std::filesystem::path& dir,
+                          const std::vector<std::pair<std::string, std::string>>& files);
 
 /// The facts every report starts with: the command line, the gearopt version and the date and time of the
 /// run, then `extra` in order.
