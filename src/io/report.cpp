@@ -368,6 +368,7 @@ std::string contact_zone_marks(const PairGeometry& g) {
     }
     std::sort(cuts.begin(), cuts.end());
     std::ostringstream e;
+    e << "set xrange [" << num(deg(A), 9) << ":" << num(deg(end), 9) << "]\n";  // the cycle, no margin
     int most = 0;
     for (size_t i = 0; i + 1 < cuts.size(); ++i) most = std::max(most, pairs_at(0.5 * (cuts[i] + cuts[i + 1])));
     for (size_t i = 0; i + 1 < cuts.size(); ++i) {
@@ -395,7 +396,8 @@ std::string contact_zone_marks(const PairGeometry& g) {
     for (const auto& [L, name] : points)
         e << "set arrow from first " << num(deg(L), 9) << ", graph 0 to first " << num(deg(L), 9)
           << ", graph 1 nohead dt 3 lw 1.2 lc rgb '#444444'\nset label " << gnuplot_single_quoted(name) << " at first "
-          << num(deg(L), 9) << ", graph 0.04 offset 0.4,0 noenhanced textcolor rgb '#222222'\n";
+          << num(deg(L), 9) << ", graph 0.04 " << (L > end - 0.05 * pb ? "right offset -0.4,0" : "offset 0.4,0")
+          << " noenhanced textcolor rgb '#222222'\n";
     return e.str();
 }
 
