@@ -9,6 +9,7 @@
 
 #include <gearopt/bench/benchmark.hpp>
 #include <gearopt/bench/delayed_problem.hpp>
+#include <gearopt/bench/html_report.hpp>
 #include <gearopt/bench/report.hpp>
 #include <gearopt/common/error.hpp>
 #include <gearopt/contact/ltca.hpp>
@@ -21,9 +22,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -164,8 +165,8 @@ PairBench bench_pair(const BenchCli& o, const std::string& config, bench::BenchO
         std::fprintf(stderr,
                      "gearopt bench: objective %s, one exact evaluation %.4f ms (%zu STE evaluation%s per design, "
                      "extra cost %.3g ms included); %zu methods x %zu seeds, budget %zu\n",
-                     cp.objective_name().c_str(), 1e3 * eval_s, per_design, per_design == 1 ? "" : "s",
-                     o.extra_cost_ms, b.methods.size(), b.seeds, b.budget);
+                     cp.objective_name().c_str(), 1e3 * eval_s, per_design, per_design == 1 ? "" : "s", o.extra_cost_ms,
+                     b.methods.size(), b.seeds, b.budget);
     };
     pb.summary = bench::run_benchmark(problem, base, b);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -210,6 +211,9 @@ void write_pair(const std::filesystem::path& folder, const PairBench& p) {
     io::write_text(folder / "summary.csv", bench::bench_tables(p.summary).summary_csv);
     io::write_text(folder / "traces.csv", bench::bench_traces_csv(p.summary));
     bench::write_bench_plots(folder, p.summary);
+    io::write_html_report(
+        folder / "report.html",
+        bench::bench_html_report(p.summary, p.facts, bench::bench_tables(p.summary), folder, command_line()));
 }
 
 int run_bench(const BenchCli& o) {
@@ -270,17 +274,23 @@ int run_bench(const BenchCli& o) {
                        bench::panel_json_text(names, summaries, facts, profiles, kTarget, table_path, wall));
         io::write_text(out.file("profiles.csv"), t.csv);
         bench::write_panel_plots(out.staging_path(), profiles, kTarget, pairs.size());
+        io::write_html_report(out.file("report.html"),
+                              bench::bench_panel_html_report(names, bench::panel_pair_table(names, summaries), t,
+                                                             table_path.empty() ? "these runs" : table_path, wall,
+                                                             out.staging_path(), command_line()));
     }
     char line[200];
     std::snprintf(line, sizeof line, "total wall time %.1f s\n", wall);
     std::cout << line;
     const auto dir = out.commit();
     if (pairs.size() == 1)
-        std::cout << "\nwrote " << dir.string()
-                  << "/{bench.json, summary.csv, traces.csv, error_vs_evaluations.svg, error_vs_seconds.svg}\n";
+        std::cout
+            << "\nwrote " << dir.string()
+            << "/{bench.json, summary.csv, traces.csv, error_vs_evaluations.svg, error_vs_seconds.svg, report.html}\n";
     else
         std::cout << "\nwrote " << dir.string()
-                  << "/{bench.json, profiles.csv, profile_vs_evaluations.svg, profile_vs_seconds.svg, pairs/NAME/...}\n";
+                  << "/{bench.json, profiles.csv, profile_vs_evaluations.svg, profile_vs_seconds.svg, report.html, "
+                     "pairs/NAME/...}\n";
     return 0;
 }
 }  // namespace

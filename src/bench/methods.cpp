@@ -310,7 +310,8 @@ std::vector<BenchMethod> make_bench_registry() {
                         [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.3, p.cmaes.prescreen_factor = 6; }),
         pipeline_method("pipeline-ga", "pipeline with a surrogate-GA screening phase on 25 % of the budget",
                         [](opt::PipelineOptions& p) { p.ga_fraction = 0.25; }),
-        pipeline_method("pipeline-noga", "pipeline without the surrogate-GA screening phase (automatic for a smooth objective)",
+        pipeline_method("pipeline-noga",
+                        "pipeline without the surrogate-GA screening phase (automatic for a smooth objective)",
                         [](opt::PipelineOptions& p) { p.ga_fraction = 0.0; }),
         pipeline_method("pipeline-bobyqa", "pipeline polishing with BOBYQA instead of the minimax trust region",
                         [](opt::PipelineOptions& p) { p.polish = opt::PolishKind::bobyqa; }),
@@ -351,8 +352,8 @@ std::vector<BenchMethod> make_bench_registry() {
                  run_pagmo_cmaes_basins, ""});
 #else
     const std::string why = "gearopt was built without pagmo2 (find_package(Pagmo) failed)";
-    for (const char* name :
-         {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso", "pagmo-cmaes+polish", "pagmo-cmaes+basins"})
+    for (const char* name : {"pagmo-sga", "pagmo-de", "pagmo-sade", "pagmo-cmaes", "pagmo-pso", "pagmo-cmaes+polish",
+                             "pagmo-cmaes+basins"})
         m.push_back({name, "pagmo2 peer", nullptr, why});
 #endif
     m.push_back({"random-search", "uniform random points in the box", run_random_search, ""});

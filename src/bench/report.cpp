@@ -302,15 +302,32 @@ void write_panel_plots(const std::filesystem::path& folder, const std::vector<Pa
                        std::size_t pairs) {
     const std::string what = "fraction of the pair x seed runs within " + seconds_label(100 * target) +
                              " % of the best-known (" + std::to_string(pairs) + " pairs)";
-    io::PlotSpec pe{"Panel data profile against exact evaluations", "exact evaluations", what, {}, false, true, false,
-                    "set key outside right\nset yrange [0:1]", 1100, 600};
-    io::PlotSpec pt{"Panel data profile against wall time", "wall time [s]", what, {}, false, true, false,
-                    "set key outside right\nset yrange [0:1]", 1100, 600};
+    io::PlotSpec pe{"Panel data profile against exact evaluations",
+                    "exact evaluations",
+                    what,
+                    {},
+                    false,
+                    true,
+                    false,
+                    "set key outside right\nset yrange [0:1]",
+                    1100,
+                    600};
+    io::PlotSpec pt{"Panel data profile against wall time",
+                    "wall time [s]",
+                    what,
+                    {},
+                    false,
+                    true,
+                    false,
+                    "set key outside right\nset yrange [0:1]",
+                    1100,
+                    600};
     for (const PanelProfile& p : profiles) {
         io::Series se{p.method, {}, {}, "lines"}, st{p.method, {}, {}, "lines"};
         for (std::size_t i = 0; i < p.evaluations.size(); ++i)
             se.x.push_back(double(p.evaluations[i])), se.y.push_back(p.at_evaluations[i]);
-        for (std::size_t i = 0; i < p.seconds.size(); ++i) st.x.push_back(p.seconds[i]), st.y.push_back(p.at_seconds[i]);
+        for (std::size_t i = 0; i < p.seconds.size(); ++i)
+            st.x.push_back(p.seconds[i]), st.y.push_back(p.at_seconds[i]);
         pe.series.push_back(se);
         pt.series.push_back(st);
     }

@@ -26,14 +26,13 @@ void DesignSpaceSettings::validate(const std::string& where) const {
     require(std::isfinite(max_slope_um_per_mm) && max_slope_um_per_mm > 0, where, "design_space.max_slope_um_per_mm",
             max_slope_um_per_mm, "the rule: max_slope_um_per_mm > 0");
     require(std::isfinite(magnitude_resolution_um) && magnitude_resolution_um >= 0, where,
-            "design_space.magnitude_resolution_um", magnitude_resolution_um,
-            "the rule: magnitude_resolution_um >= 0");
+            "design_space.magnitude_resolution_um", magnitude_resolution_um, "the rule: magnitude_resolution_um >= 0");
     for (std::size_t r = 0; r < 4; ++r) {
         const ReliefRangeSettings& s = reliefs[r];
         if (s.magnitude_um)
-            require((*s.magnitude_um)[0] >= 0 && (*s.magnitude_um)[0] < (*s.magnitude_um)[1] &&
-                        (*s.magnitude_um)[1] <= 500,
-                    where, key_of(r, "magnitude_um"), (*s.magnitude_um)[1], "the rule: [lo, hi] with 0 <= lo < hi <= 500");
+            require(
+                (*s.magnitude_um)[0] >= 0 && (*s.magnitude_um)[0] < (*s.magnitude_um)[1] && (*s.magnitude_um)[1] <= 500,
+                where, key_of(r, "magnitude_um"), (*s.magnitude_um)[1], "the rule: [lo, hi] with 0 <= lo < hi <= 500");
         if (s.fixed_magnitude_um)
             require(*s.fixed_magnitude_um >= 0 && *s.fixed_magnitude_um <= 500, where, key_of(r, "magnitude_um"),
                     *s.fixed_magnitude_um, "the rule: 0 <= magnitude <= 500 um");
@@ -79,8 +78,9 @@ DesignSpace DesignSpace::resolve(const PairGeometry& g, const DesignSpaceSetting
         const End& e = d.ends_[r];
         const double flank_length = e.rb * (flank_hi[r] - flank_lo[r]);
         auto check_length = [&](double L, const char* what) {
-            require(L <= flank_length * (1 + 1e-12), "design space", key_of(r, what), L,
-                    "the rule: at most the active flank, " + std::to_string(flank_length) + " mm on the line of action");
+            require(
+                L <= flank_length * (1 + 1e-12), "design space", key_of(r, what), L,
+                "the rule: at most the active flank, " + std::to_string(flank_length) + " mm on the line of action");
         };
         if (!rs.allowed) {
             d.full_.lower[im] = d.full_.upper[im] = 0.0;

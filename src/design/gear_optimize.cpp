@@ -63,8 +63,8 @@ void evaluate_reference(const std::shared_ptr<const contact::MeshModel>& model, 
                (p.tip_mag_um == 0 || close(p.tip_start_roll, q.tip_start_roll)) &&
                (p.root_mag_um == 0 || close(p.root_start_roll, q.root_start_roll));
     };
-    s.reference_in_search_range = close_flank(back.pinion, s.reference_design.pinion) &&
-                                  close_flank(back.gear, s.reference_design.gear);
+    s.reference_in_search_range =
+        close_flank(back.pinion, s.reference_design.pinion) && close_flank(back.gear, s.reference_design.gear);
 }
 
 std::string exact_digits(double v) {

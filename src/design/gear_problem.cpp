@@ -7,8 +7,8 @@
 #include <gearopt/geometry/relief_parameters.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <stdexcept>
 
@@ -46,8 +46,9 @@ const std::vector<std::string>& GearReliefProblem::parameter_names() {
 std::vector<unsigned> GearReliefProblem::paper_bits() { return {11, 6, 11, 6, 11, 6, 11, 6}; }
 
 std::vector<std::string> GearReliefProblem::free_parameter_names() const {
-    static const std::vector<std::string> positions{"pinion.tip_length_position", "", "pinion.root_length_position", "",
-                                                    "gear.tip_length_position",   "", "gear.root_length_position",   ""};
+    static const std::vector<std::string> positions{
+        "pinion.tip_length_position", "", "pinion.root_length_position", "",
+        "gear.tip_length_position",   "", "gear.root_length_position",   ""};
     std::vector<std::string> n;
     for (std::size_t k : space_.free_indices())
         n.push_back(space_.limited() && k % 2 == 0 ? positions[k] : parameter_names()[k]);
@@ -292,7 +293,8 @@ std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) con
 
 std::optional<double> GearReliefProblem::evaluate_full(std::span<const double> full_design) const {
     if (full_design.size() != 8)
-        throw InputError("GearReliefProblem: a full design has 8 parameters, got " + std::to_string(full_design.size()));
+        throw InputError("GearReliefProblem: a full design has 8 parameters, got " +
+                         std::to_string(full_design.size()));
     contact::EvaluateOptions options;
     options.locate_extrema = objective_ == GearObjective::peak_to_peak;  // the harmonics need the samples only
     const contact::SteEvaluation e = model_->evaluate(design_of(full_design, shape_), torque_, options);

@@ -30,8 +30,10 @@ BestKnownTable read_best_known(const std::string& path) {
         for (const auto& [k, v] : *t) {
             const std::string kk(k.str());
             if (kk == "how") {
-                if (const auto s = v.value<std::string>()) e.how = *s;
-                else problems.add(path + ": " + name + ".how violates the rule: a string");
+                if (const auto s = v.value<std::string>())
+                    e.how = *s;
+                else
+                    problems.add(path + ": " + name + ".how violates the rule: a string");
                 continue;
             }
             const std::optional<double> x = v.value<double>();

@@ -74,7 +74,8 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
         "alternative_share", b.alternative_share, [](double v) { return v >= 0 && v <= 1; },
         "0 <= alternative_share <= 1");
     b.perturb_step = r.number_or(
-        "perturb_step", b.perturb_step, [](double v) { return v > 0 && v <= 1; }, "0 < perturb_step <= 1 (scaled units)");
+        "perturb_step", b.perturb_step, [](double v) { return v > 0 && v <= 1; },
+        "0 < perturb_step <= 1 (scaled units)");
     b.perturb_coordinates = static_cast<std::size_t>(r.integer_or(
         "perturb_coordinates", static_cast<long long>(b.perturb_coordinates),
         [](long long v) { return v >= 1 && v <= 8; }, "1 <= perturb_coordinates <= 8"));
@@ -285,7 +286,8 @@ void read_relief_range(TableReader& r, const std::string& relief, design::Relief
         auto& range = magnitude ? s.magnitude_um : s.length_mm;
         auto& fixed = magnitude ? s.fixed_magnitude_um : s.fixed_length_mm;
         if (r.holds_array(key)) {
-            const auto a = r.optional_number_array(key, [](double v) { return v >= 0; }, "every value >= 0");
+            const auto a = r.optional_number_array(
+                key, [](double v) { return v >= 0; }, "every value >= 0");
             if (!a) continue;
             if (a->size() != 2 || !((*a)[0] < (*a)[1]))
                 r.problem(violation(r.file(), r.key_path(key), a->size() == 2 ? (*a)[1] : double(a->size()),
@@ -293,7 +295,8 @@ void read_relief_range(TableReader& r, const std::string& relief, design::Relief
             else
                 range = std::array<double, 2>{(*a)[0], (*a)[1]};
         } else {
-            fixed = r.optional_number(key, [](double v) { return v >= 0; }, "a value >= 0 (or [lo, hi])");
+            fixed = r.optional_number(
+                key, [](double v) { return v >= 0; }, "a value >= 0 (or [lo, hi])");
         }
     }
 }
@@ -305,7 +308,8 @@ design::DesignSpaceSettings read_design_space(const CaseConfig& config, Problems
     if (!t) return s;
     TableReader r(config.path, *t, "design_space", problems);
     s.manufacturing_limits = r.boolean_or("manufacturing_limits", s.manufacturing_limits);
-    s.min_length_mm = r.optional_number("min_length_mm", [](double v) { return v >= 0; }, "min_length_mm >= 0");
+    s.min_length_mm = r.optional_number(
+        "min_length_mm", [](double v) { return v >= 0; }, "min_length_mm >= 0");
     s.max_slope_um_per_mm = r.number_or(
         "max_slope_um_per_mm", s.max_slope_um_per_mm, [](double v) { return v > 0; }, "max_slope_um_per_mm > 0");
     s.magnitude_resolution_um = r.number_or(

@@ -35,8 +35,9 @@ nlohmann::json basin_report_json(const opt::BasinSearchResult& b) {
     // The confidence figure: the share of the independent starts (initial designs and random points) whose
     // polish reached the best basin.
     j["best_basin_share_of_independent_starts"] =
-        b.basins.empty() || independent == 0 ? nlohmann::json(nullptr)
-                                             : nlohmann::json(double(b.basins.front().independent_hits) / double(independent));
+        b.basins.empty() || independent == 0
+            ? nlohmann::json(nullptr)
+            : nlohmann::json(double(b.basins.front().independent_hits) / double(independent));
     return j;
 }
 
@@ -98,19 +99,20 @@ nlohmann::json optimize_result_json(const design::GearOptimizeSummary& s, const 
                    {"generations", static_cast<long long>(r.ga.history.size())}};
     if (r.pipeline) {
         const opt::PipelineResult& pr = *r.pipeline;
-        j["pipeline"] = {{"budget", static_cast<long long>(o.optimize.pipeline.budget)},
-                         {"budget_covers",
-                          "search_evaluations; the baseline and the certification of the optimum "
-                          "(bookkeeping_evaluations) come on top"},
-                         {"max_seconds", o.optimize.pipeline.max_seconds},
-                         {"ga_evaluations", static_cast<long long>(pr.ga_evaluations)},
-                         {"ga_best_um", pr.ga_evaluations ? nlohmann::json(pr.ga_best) : nlohmann::json(nullptr)},
-                         {"cmaes_runs", static_cast<long long>(pr.cmaes_runs)},
-                         {"cmaes_evaluations", static_cast<long long>(pr.cmaes_evaluations)},
-                         {"basin_evaluations", static_cast<long long>(pr.basin_evaluations)},
-                         {"basin_best_um", std::isfinite(pr.basin_best) ? nlohmann::json(pr.basin_best) : nlohmann::json(nullptr)},
-                         {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)},
-                         {"stop_reason", pr.stop_reason}};
+        j["pipeline"] = {
+            {"budget", static_cast<long long>(o.optimize.pipeline.budget)},
+            {"budget_covers",
+             "search_evaluations; the baseline and the certification of the optimum "
+             "(bookkeeping_evaluations) come on top"},
+            {"max_seconds", o.optimize.pipeline.max_seconds},
+            {"ga_evaluations", static_cast<long long>(pr.ga_evaluations)},
+            {"ga_best_um", pr.ga_evaluations ? nlohmann::json(pr.ga_best) : nlohmann::json(nullptr)},
+            {"cmaes_runs", static_cast<long long>(pr.cmaes_runs)},
+            {"cmaes_evaluations", static_cast<long long>(pr.cmaes_evaluations)},
+            {"basin_evaluations", static_cast<long long>(pr.basin_evaluations)},
+            {"basin_best_um", std::isfinite(pr.basin_best) ? nlohmann::json(pr.basin_best) : nlohmann::json(nullptr)},
+            {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)},
+            {"stop_reason", pr.stop_reason}};
         j["basins"] = basin_report_json(pr.basins);
     }
     // The certified design's eight parameters (fixed ones included), by name.

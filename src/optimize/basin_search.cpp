@@ -222,8 +222,8 @@ private:
                 }
                 Start s{basins_[i].x, StartKind::recombination, {i, j}};
                 for (std::size_t k = 0; k < d_; ++k) {
-                    const std::size_t g = static_cast<std::size_t>(
-                        std::lower_bound(ids.begin(), ids.end(), groups_[k]) - ids.begin());
+                    const std::size_t g =
+                        static_cast<std::size_t>(std::lower_bound(ids.begin(), ids.end(), groups_[k]) - ids.begin());
                     if (from_j[g]) s.x[k] = basins_[j].x[k];
                 }
                 return s;
@@ -346,8 +346,8 @@ private:
     std::vector<Start> queue_;  ///< starts taken first
     std::vector<Start> later_;  ///< initial designs drawn among the later starts
     std::vector<Basin> basins_;
-    std::vector<std::vector<double>> canonical_;           ///< per basin: its best design, canonical
-    std::vector<bool> alternatives_made_;                  ///< per basin: its alternative designs were listed
+    std::vector<std::vector<double>> canonical_;                  ///< per basin: its best design, canonical
+    std::vector<bool> alternatives_made_;                         ///< per basin: its alternative designs were listed
     std::vector<std::vector<std::vector<double>>> alternatives_;  ///< per basin: those not tried yet
     std::size_t best_ = 0, since_improvement_ = 0;
     BasinSearchResult res_;

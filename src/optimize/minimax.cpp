@@ -210,8 +210,7 @@ PolishResult minimax_polish(EvaluationRecorder& recorder, std::span<const double
                 if (!pe[i].ok) continue;  // derivatives unknown: 0
                 const std::vector<std::ptrdiff_t> m = match(r, probes[i]);
                 for (std::size_t k = 0; k < m.size(); ++k)
-                    if (m[k] >= 0)
-                        lm.g[k][i] = (probes[i].curve[static_cast<std::size_t>(m[k])] - r.curve[k]) / hs[i];
+                    if (m[k] >= 0) lm.g[k][i] = (probes[i].curve[static_cast<std::size_t>(m[k])] - r.curve[k]) / hs[i];
             }
             need_gradient = false;
         }

@@ -120,9 +120,9 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, c
     if (ga_fraction > 0.0 && ga_phase(o, share(ga_fraction), g, s)) res.ga = run_surrogate_ga(rec, g, s);
     res.ga_evaluations = used();
     res.ga_best = rec.best_value();
-    const std::size_t cmaes_budget = kind == PolishKind::none ? end - rec.evaluations()
-                                     : o.cmaes_fraction >= 0.0   ? share(o.cmaes_fraction)
-                                                                 : std::min(o.cmaes_evaluations, share(0.4));
+    const std::size_t cmaes_budget = kind == PolishKind::none  ? end - rec.evaluations()
+                                     : o.cmaes_fraction >= 0.0 ? share(o.cmaes_fraction)
+                                                               : std::min(o.cmaes_evaluations, share(0.4));
     if (cmaes_budget > 0 && rec.evaluations() + cmaes_budget <= end) {
         CmaesOptions c = o.cmaes;
         c.seed = o.seed;
@@ -139,8 +139,9 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, c
     if (kind != PolishKind::none && rec.evaluations() + final_budget < end) {
         BasinSearchOptions b = o.basins;
         b.max_evaluations = end - final_budget - rec.evaluations();
-        b.max_seconds = std::isfinite(time_limit) ? std::max(1e-9, (1.0 - o.final_fraction) * time_limit - (rec.seconds() - t0))
-                                                  : BasinSearchOptions::kInfSeconds;
+        b.max_seconds = std::isfinite(time_limit)
+                            ? std::max(1e-9, (1.0 - o.final_fraction) * time_limit - (rec.seconds() - t0))
+                            : BasinSearchOptions::kInfSeconds;
         b.minimax = o.minimax;
         b.bobyqa = o.bobyqa;
         b.seed = o.seed;

@@ -137,7 +137,8 @@ namespace {
 constexpr double kWellA[3] = {0.25, 0.25, 0.25}, kWellS[3] = {0.8, 0.75, 0.85};
 double two_wells_group(std::span<const double> y) {
     double da = 0.0, ds = 0.0;
-    for (std::size_t k = 0; k < 3; ++k) da += (y[k] - kWellA[k]) * (y[k] - kWellA[k]), ds += (y[k] - kWellS[k]) * (y[k] - kWellS[k]);
+    for (std::size_t k = 0; k < 3; ++k)
+        da += (y[k] - kWellA[k]) * (y[k] - kWellA[k]), ds += (y[k] - kWellS[k]) * (y[k] - kWellS[k]);
     return std::min(TwoWellsMinimax::kAttractorValue + da / 0.64, ds / 0.04);
 }
 }  // namespace

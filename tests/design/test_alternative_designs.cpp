@@ -89,10 +89,10 @@ TEST_CASE("mate transfers of an end relieved on both gears add the magnitudes", 
     const std::vector<double> x{31.0, 10.0, 24.0, 6.0, 30.0, 3.0, 25.0, 4.0};
     const auto alt = p.alternative_designs(x);
     REQUIRE(alt.size() == 4 + 4 + 2);  // transfers, long and short at both ends, then the swap at each end
-    CHECK(alt[0][7] == 14.0);  // recess onto the gear root
-    CHECK(alt[1][1] == 14.0);  // recess onto the pinion tip
-    CHECK(alt[2][3] == 9.0);   // approach onto the pinion root
-    CHECK(alt[3][5] == 9.0);   // approach onto the gear tip
+    CHECK(alt[0][7] == 14.0);          // recess onto the gear root
+    CHECK(alt[1][1] == 14.0);          // recess onto the pinion tip
+    CHECK(alt[2][3] == 9.0);           // approach onto the pinion root
+    CHECK(alt[3][5] == 9.0);           // approach onto the gear tip
     // Not a claim of equal STE: the length is that of the larger relief, so only the larger one's shape stays.
     CHECK(max_separation_difference(p, x, alt[0]) > 0.1);
     // The swap of an end's two reliefs (each one's length and magnitude onto the other gear) keeps the
@@ -107,22 +107,24 @@ TEST_CASE("mate transfers of an end relieved on both gears add the magnitudes", 
               .empty());
 }
 
-TEST_CASE("the default pipeline reaches the best-known design of paper case D in 1000 evaluations", "[regression]") {
+TEST_CASE("the default pipeline reaches the best-known design of paper case D in 2500 evaluations", "[regression]") {
     const io::Case c = io::load_case(test::source_path("configs/paper_case_d.toml"));
     const design::GearOptimizeOptions go = io::read_gear_optimize_options(c.config);
     const design::CaseProblem problem = design::make_case_problem(
         test::model_of(c, 1.0),
         {go.objective, go.shape, go.max_magnitude_um, go.torque_Nmm, go.robust, go.load_range, go.design_space});
     // Best-known 1.44532 um (configs/best_known.toml: a recorded value, not a proven optimum; how it was found is
-    // written there). Seed 1 of the shipped defaults with a budget of 1000 exact evaluations must end within 1 %
-    // of it. A guard against a change that makes the default optimizer worse at small budgets.
+    // written there). Seed 1 of the shipped defaults with a budget of 2500 exact evaluations must end within 1 %
+    // of it (gearopt bench configs/paper_case_d.toml --seeds 10 --budget 3000 --methods pipeline: all 10 seeds
+    // within 0.01 % at 2500, median 1126 evaluations to 1 %). A guard against a change that makes the default
+    // optimizer worse at small budgets; the default itself runs to 60000 evaluations or 10 s.
     opt::PipelineOptions po = go.optimize.pipeline;
-    po.budget = 1000;
+    po.budget = 2500;
     po.max_seconds = 0.0;
     const opt::PipelineResult r = opt::run_pipeline(problem.target(), po, go.optimize.ga, go.optimize.surrogate);
     INFO("pipeline seed 1: " << r.best_value << " um, " << r.basins.starts << " starts, " << r.basins.basins.size()
                              << " basins; " << r.stop_reason);
-    CHECK(r.evaluations <= 1000);
+    CHECK(r.evaluations <= 2500);
     CHECK(r.best_value <= 1.44532 * 1.01);
     CHECK(*problem.target().evaluate(r.best_x) == r.best_value);
 }

@@ -36,20 +36,20 @@ namespace gearopt::design {
 
 /// One relief's range, in drawing units. Ranges absent: the defaults above.
 struct ReliefRangeSettings {
-    bool allowed = true;                                    ///< false: no relief here (magnitude 0)
-    std::optional<std::array<double, 2>> magnitude_um;      ///< [lo, hi]
-    std::optional<double> fixed_magnitude_um;               ///< a fixed magnitude (not optimised)
-    std::optional<std::array<double, 2>> length_mm;         ///< [lo, hi] of L_Ca or L_Cf on the line of action
-    std::optional<double> fixed_length_mm;                  ///< a fixed length (not optimised)
+    bool allowed = true;                                ///< false: no relief here (magnitude 0)
+    std::optional<std::array<double, 2>> magnitude_um;  ///< [lo, hi]
+    std::optional<double> fixed_magnitude_um;           ///< a fixed magnitude (not optimised)
+    std::optional<std::array<double, 2>> length_mm;     ///< [lo, hi] of L_Ca or L_Cf on the line of action
+    std::optional<double> fixed_length_mm;              ///< a fixed length (not optimised)
 };
 
 struct DesignSpaceSettings {
     /// Design-vector order of the reliefs: pinion tip, pinion root, gear tip, gear root.
     std::array<ReliefRangeSettings, 4> reliefs;
-    std::optional<double> min_length_mm;        ///< default kMinLengthShare × the path of contact g_α
-    double max_slope_um_per_mm = 20.0;          ///< > 0
-    double magnitude_resolution_um = 1.0;       ///< >= 0
-    bool manufacturing_limits = true;           ///< false: no minimum length, slope or resolution
+    std::optional<double> min_length_mm;   ///< default kMinLengthShare × the path of contact g_α
+    double max_slope_um_per_mm = 20.0;     ///< > 0
+    double magnitude_resolution_um = 1.0;  ///< >= 0
+    bool manufacturing_limits = true;      ///< false: no minimum length, slope or resolution
     static constexpr double kMinLengthShare = 0.08;
 
     void validate(const std::string& where) const;  ///< InputError naming `where` and the key
@@ -85,7 +85,7 @@ public:
     [[nodiscard]] std::string describe() const;
 
 private:
-    struct End {               // one relief: its flank end and base radius
+    struct End {                 // one relief: its flank end and base radius
         double rb = 0, end = 0;  ///< end roll (tip for a tip relief, SAP for a root relief) [rad]
         bool tip = true;
         const char* name = "";
@@ -94,7 +94,7 @@ private:
     double length_of(std::size_t relief, double start_deg) const;
     double start_of(std::size_t relief, double length_mm) const;
     void length_range(std::size_t relief, double& lo, double& hi) const;  ///< of the bounds [mm]
-    double magnitude_max(std::size_t relief) const;  ///< the largest magnitude the slope allows [um]
+    double magnitude_max(std::size_t relief) const;                  ///< the largest magnitude the slope allows [um]
     double shortest(std::size_t relief, double magnitude_um) const;  ///< the shortest length allowed [mm]
 
     std::array<End, 4> ends_;

@@ -16,8 +16,9 @@
 //     other end from the other), when the problem has groups.
 // Each start is polished by the minimax trust region (a problem with a curve) or BOBYQA, stopping at a
 // coarse radius; the end point joins the basin whose best design is within basin_radius (max norm, scaled
-// units) or whose value it equals to the relative `improvement` (a flat valley), or opens a new one. A basin's independent hits count the starts that reached it without being
-// derived from it (initial and random starts; recombinations and perturbations of other basins).
+// units) or whose value it equals to the relative `improvement` (a flat valley), or opens a new one. A basin's
+// independent hits count the starts that reached it without being derived from it (initial and random starts;
+// recombinations and perturbations of other basins).
 //
 // Stops at the evaluation or time limit, or when converged: the best basin was reached from `confirm`
 // independent starts, none of the last `stall_starts` starts improved the best value, and the independent
@@ -40,8 +41,8 @@ enum class StartKind { initial, alternative, random, perturbation, recombination
 [[nodiscard]] std::string to_string(StartKind kind);
 
 struct BasinSearchOptions {
-    std::size_t max_evaluations = 1000;  ///< exact evaluations of this call, >= 1
-    double max_seconds = kInfSeconds;    ///< wall-time limit of this call [s], > 0
+    std::size_t max_evaluations = 1000;   ///< exact evaluations of this call, >= 1
+    double max_seconds = kInfSeconds;     ///< wall-time limit of this call [s], > 0
     std::size_t start_evaluations = 100;  ///< at most this many exact evaluations per start, >= 2 d + 4
     double coarse_radius = 1e-3;          ///< the polish of a start stops below this trust radius (scaled)
     MinimaxPolishOptions minimax;         ///< polish of a problem with a curve (max_evaluations set per start)
