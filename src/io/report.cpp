@@ -103,8 +103,10 @@ std::string relief_units_table(const ReliefDesign& d, const PairGeometry& g) {
     for (int k = 0; k < 2; ++k) {
         const ReliefStartForms u =
             k == 0 ? start_forms(d.pinion, g.pinion, g.roll1) : start_forms(d.gear, g.gear, g.roll2);
-        std::snprintf(b, sizeof b, "  %-8s %10.4f %10.4f %11.4f %10.4f\n", k == 0 ? "pinion" : "gear", u.tip_length_mm,
-                      u.tip_diameter_mm, u.root_length_mm, u.root_diameter_mm);
+        // A length within rounding of zero (a start on the flank's end) prints as 0, not -0.0000.
+        auto tidy = [](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; };
+        std::snprintf(b, sizeof b, "  %-8s %10.4f %10.4f %11.4f %10.4f\n", k == 0 ? "pinion" : "gear",
+                      tidy(u.tip_length_mm), u.tip_diameter_mm, tidy(u.root_length_mm), u.root_diameter_mm);
         s += b;
     }
     return s;
