@@ -101,6 +101,15 @@ void print_pipeline_phases(const opt::OptimizeSummary& r) {
             std::fprintf(stderr, ", reached by %zu starts, %zu of them independent", b.basins.front().hits,
                          b.basins.front().independent_hits);
         std::fprintf(stderr, "); %s\n", b.stop_reason.c_str());
+        const std::size_t independent = b.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
+                                        b.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+        std::fprintf(stderr, "pipeline: basins");
+        for (std::size_t i = 0; i < std::min<std::size_t>(5, b.basins.size()); ++i)
+            std::fprintf(stderr, "%s %.6f (%zu hits)", i ? "," : "", b.basins[i].value, b.basins[i].hits);
+        std::fprintf(stderr,
+                     "%s; %zu independent starts: a better basin drawing %.3g %% of them or more would have been "
+                     "found with 95 %% probability\n",
+                     b.basins.size() > 5 ? ", ..." : "", independent, 100 * opt::detectable_share(independent));
     }
     std::fprintf(stderr, "pipeline: %s polish %zu evals (%s); %.2f s\n", pr.polish_used.c_str(), pr.polish_evaluations,
                  pr.polish_stop_reason.c_str(), pr.seconds);

@@ -66,7 +66,7 @@ std::string optimize_report(const design::GearOptimizeSummary& s, const design::
     t += b;
     if (pipeline) t += " (budget " + std::to_string(o.optimize.pipeline.budget) + ")";
     t += " + " + std::to_string(s.bookkeeping_evaluations) +
-         " (the baseline, the reference and the certification of the optimum)\n";
+         " (the baseline, the case's relief when given, and the certification of the optimum)\n";
     return t;
 }
 

@@ -115,6 +115,15 @@ HtmlSection search_section(const design::GearOptimizeSummary& s, const std::file
         b.rows.push_back({"basin search: starts", count(p.basins.starts)});
         b.rows.push_back({"basins found", count(p.basins.basins.size())});
         if (p.basin_evaluations > 0) b.rows.push_back({"basin search: best", decimals(p.basin_best, 6) + " µm"});
+        const std::size_t independent = p.basins.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
+                                        p.basins.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+        if (!p.basins.basins.empty())
+            b.rows.push_back({"best basin reached by", count(p.basins.basins.front().hits) + " starts, " +
+                                                           count(p.basins.basins.front().independent_hits) +
+                                                           " of them independent"});
+        b.rows.push_back({"independent starts (initial designs and random points)", count(independent)});
+        b.rows.push_back({"a better basin would have been found with 95 % probability if it drew at least",
+                          decimals(100 * opt::detectable_share(independent), 3) + " % of the independent starts"});
         b.rows.push_back({"why the search stopped", p.basins.stop_reason});
         b.rows.push_back({"final polish", p.polish_used + ", " + count(p.polish_evaluations) + " evaluations (" +
                                               p.polish_stop_reason + ")"});

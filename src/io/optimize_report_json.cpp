@@ -23,6 +23,10 @@ nlohmann::json basin_report_json(const opt::BasinSearchResult& b) {
     j["converged"] = b.converged;
     const std::size_t independent = b.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
                                     b.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+    j["independent_starts"] = static_cast<long long>(independent);
+    // What the run can exclude: a better basin drawing this share of the independent starts or more would have
+    // been hit with 95 % probability.
+    j["detectable_share"] = opt::detectable_share(independent);
     j["best"] = nlohmann::json::array();
     for (std::size_t i = 0; i < std::min<std::size_t>(10, b.basins.size()); ++i) {
         const opt::Basin& x = b.basins[i];
