@@ -306,7 +306,7 @@ class Fuzzer:
         self.bases = {}
         cfg_dir = args.configs
         for name in sorted(os.listdir(cfg_dir)):
-            if name.endswith(".toml"):
+            if name.endswith(".toml") and name != "best_known.toml":  # best_known.toml: bench values, no case
                 with open(os.path.join(cfg_dir, name), encoding="utf-8") as f:
                     self.bases[name] = f.read()
         self.required = set()

@@ -11,6 +11,7 @@ mkdir -p "$out"
 run() { local name=$1; shift; "$bin" "$@" --out "$out/$name" > "$out/$name.stdout" 2> "$out/$name.stderr" || echo "exit $? $name" >> "$out/exits.txt"; }
 for c in configs/*.toml; do
   n=$(basename "$c" .toml)
+  [ "$n" = best_known ] && continue  # the bench's best-known values, not a case
   run "geometry-$n" geometry "$c"
   run "ste-$n" ste "$c" --positions 32
 done

@@ -118,7 +118,8 @@ TEST_CASE("docs/configuration.md names every key the case readers accept, with i
     const test::TempDir tmp;
     std::vector<std::string> files;
     for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_path("configs")))
-        if (e.path().extension() == ".toml") files.push_back(e.path().string());
+        if (e.path().extension() == ".toml" && e.path().filename() != "best_known.toml")  // bench values, no case
+            files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
     REQUIRE(files.size() >= 10);
     // Every section present: the readers of the stage sections look up every key of a table they find.
