@@ -166,6 +166,14 @@ private:
     }
 
     Start next_start() {
+        // Once the search is no longer young, the alternatives still queued go back to their basins' lists, drawn
+        // from with alternative_share like any other: a chain of improving alternatives must not starve the
+        // exploration (and the initial designs queued below them), or no start would be independent.
+        while (!queue_.empty() && res_.starts >= o_.exploration_ramp && queue_.back().kind == StartKind::alternative &&
+               !queue_.back().parents.empty()) {
+            alternatives_[queue_.back().parents.front()].push_back(std::move(queue_.back().x));
+            queue_.pop_back();
+        }
         if (!queue_.empty()) {
             Start s = std::move(queue_.back());
             queue_.pop_back();
