@@ -71,8 +71,10 @@ ReliefParameters ToleranceModel::sigmas() const {
     return {f, f};
 }
 
-std::vector<ReliefParameters> draw_standard_errors(std::size_t count, std::uint64_t seed) {
+std::vector<ReliefParameters> draw_standard_errors(std::size_t count, std::uint64_t seed, std::size_t first) {
     NormalSource source(seed);
+    // The draws of the samples before `first`, skipped (far cheaper than their evaluations).
+    for (std::size_t k = 0; k < first * relief_parameter_list().size(); ++k) (void)source.next();
     std::vector<ReliefParameters> out(count);
     for (ReliefParameters& e : out)
         for (const ReliefParameterInfo& q : relief_parameter_list()) q.of(e) = source.next();

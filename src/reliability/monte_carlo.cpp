@@ -50,40 +50,39 @@ bool ReliabilitySummary::reproduces(double recorded_peak_to_peak_um) const {
 
 namespace {
 
-// The drawn errors (σ-scaled) and the perturbed designs of every sample, with the out-of-range counts.
-void draw_samples(ReliabilitySummary& st, const ReliefParameters& sigma, const PairGeometry& g) {
+// The drawn errors (σ-scaled) and the perturbed designs of samples first .. end - 1.
+std::vector<Sample> draw_samples(const ReliabilityOptions& o, const ReliefParameters& nominal,
+                                 const ReliefParameters& sigma, const PairGeometry& g, std::size_t first,
+                                 std::size_t end) {
     // All randomness first, in this thread: the samples do not depend on the thread count.
-    const std::vector<ReliefParameters> errors = design::draw_standard_errors(st.options.samples, st.options.seed);
-    st.samples.resize(st.options.samples);
-    for (std::size_t k = 0; k < st.options.samples; ++k) {
-        Sample& s = st.samples[k];
-        s.error = design::scaled(errors[k], sigma);
-        s.parameters = design::perturb(st.nominal_parameters, s.error, g);
-        st.ends_clamped += s.parameters.ends_clamped;
-        st.overlaps_merged += s.parameters.overlaps_merged;
-        st.negative_magnitudes += s.parameters.negative_magnitudes;
+    const std::vector<ReliefParameters> errors = design::draw_standard_errors(end - first, o.seed, first);
+    std::vector<Sample> samples(errors.size());
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+        samples[k].error = design::scaled(errors[k], sigma);
+        samples[k].parameters = design::perturb(nominal, samples[k].error, g);
     }
+    return samples;
 }
 
 // The batch of designs evaluated: nominal, unmodified pair, then per quantity (list order) the design
-// at −σ and at +σ of it alone, then the samples. The indices below (kFirstOneAtATime, first_sample) name
+// at −σ and at +σ of it alone, then the samples. The indices below (kFirstOneAtATime, fixed_designs) name
 // these blocks.
 constexpr std::size_t kFirstOneAtATime = 2;
-std::size_t first_sample() { return kFirstOneAtATime + 2 * relief_parameter_list().size(); }
+std::size_t fixed_designs() { return kFirstOneAtATime + 2 * relief_parameter_list().size(); }
 
-std::vector<std::vector<double>> study_points(const ReliabilitySummary& st, const design::GearReliefProblem& problem,
-                                              const ReliefParameters& sigma) {
+std::vector<std::vector<double>> study_points(const ReliefParameters& nominal, const std::vector<Sample>& samples,
+                                              const design::GearReliefProblem& problem, const ReliefParameters& sigma) {
     const PairGeometry& g = problem.model().geometry();
     std::vector<std::vector<double>> points;
-    points.push_back(to_design_vector(st.nominal_parameters));
+    points.push_back(to_design_vector(nominal));
     points.push_back(problem.parameters(no_relief(g)));
     for (const ReliefParameterInfo& q : relief_parameter_list())
         for (double sgn : {-1.0, 1.0}) {
             ReliefParameters e;
             q.of(e) = sgn * q.of(sigma);
-            points.push_back(to_design_vector(design::perturb(st.nominal_parameters, e, g).relief));
+            points.push_back(to_design_vector(design::perturb(nominal, e, g).relief));
         }
-    for (const Sample& s : st.samples) points.push_back(to_design_vector(s.parameters.relief));
+    for (const Sample& s : samples) points.push_back(to_design_vector(s.parameters.relief));
     return points;
 }
 
@@ -131,18 +130,19 @@ void increase_bands(ReliabilitySummary& st, const std::vector<double>& pp) {
 }
 
 // One-at-a-time indices and correlations per quantity, and the most sensitive one.
-void sensitivities(ReliabilitySummary& st, const std::vector<opt::Evaluation>& ev, const ReliefParameters& sigma) {
+void sensitivities(ReliabilitySummary& st, const std::vector<std::optional<double>>& fixed_um,
+                   const ReliefParameters& sigma) {
     const auto& list = relief_parameter_list();
     for (std::size_t i = 0; i < list.size(); ++i) {
         const ReliefParameterInfo& q = list[i];
         Sensitivity s;
         s.parameter = q.name;
         s.sigma = q.of(sigma);
-        const opt::Evaluation& em = ev[kFirstOneAtATime + 2 * i];
-        const opt::Evaluation& ep = ev[kFirstOneAtATime + 2 * i + 1];
-        s.minus_um = em.ok ? em.value - st.nominal_um : std::numeric_limits<double>::quiet_NaN();
-        s.plus_um = ep.ok ? ep.value - st.nominal_um : std::numeric_limits<double>::quiet_NaN();
-        const double dm = em.ok ? s.minus_um : 0.0, dp = ep.ok ? s.plus_um : 0.0;
+        const std::optional<double>& em = fixed_um[kFirstOneAtATime + 2 * i];
+        const std::optional<double>& ep = fixed_um[kFirstOneAtATime + 2 * i + 1];
+        s.minus_um = em ? *em - st.nominal_um : std::numeric_limits<double>::quiet_NaN();
+        s.plus_um = ep ? *ep - st.nominal_um : std::numeric_limits<double>::quiet_NaN();
+        const double dm = em ? s.minus_um : 0.0, dp = ep ? s.plus_um : 0.0;
         s.index_um = std::sqrt(0.5 * (dm * dm + dp * dp));
         std::vector<double> x, y;
         for (const Sample& smp : st.samples)
@@ -162,13 +162,49 @@ void sensitivities(ReliabilitySummary& st, const std::vector<opt::Evaluation>& e
 }
 }  // namespace
 
-ReliabilitySummary run_reliability(const design::GearReliefProblem& problem, const ReliefDesign& nominal,
-                                   const ReliabilityOptions& options) {
+namespace {
+// The options and the nominal design checked against the problem (every entry point does this first).
+void check_study(const design::GearReliefProblem& problem, const ReliabilityOptions& options) {
     options.validate("reliability");
     require(problem.objective() == design::GearObjective::peak_to_peak, "reliability", "objective",
             design::to_string(problem.objective()), "the rule: the study is on the STE peak to peak");
+    (void)options.tolerance.check_against(problem.model().geometry(), problem.torque(), "reliability", "tol_mag_um",
+                                          "tol_roll_deg", "within");
+}
+
+std::optional<double> value_if_ok(const opt::Evaluation& e) {
+    return e.ok ? std::optional<double>(e.value) : std::nullopt;
+}
+}  // namespace
+
+ReliabilityEvaluations evaluate_reliability(const design::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                            const ReliabilityOptions& options, std::size_t first, std::size_t end) {
+    check_study(problem, options);
+    require(first <= end && end <= options.samples, "reliability", "samples",
+            std::to_string(first) + ".." + std::to_string(end), "the rule: 0 <= first <= end <= samples");
+    const ReliefParameters nominal_parameters = from_design_vector(problem.parameters(nominal));
+    const ReliefParameters sigma = options.tolerance.sigmas();
+    const std::vector<Sample> samples =
+        draw_samples(options, nominal_parameters, sigma, problem.model().geometry(), first, end);
+    const std::vector<std::vector<double>> points = study_points(nominal_parameters, samples, problem, sigma);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    opt::EvaluationRecorder recorder(problem);
+    const std::vector<opt::Evaluation> ev = recorder.evaluate_batch(points, options.threads);
+    ReliabilityEvaluations out;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.first_sample = first;
+    for (std::size_t k = 0; k < ev.size(); ++k)
+        (k < fixed_designs() ? out.fixed_um : out.samples_um).push_back(value_if_ok(ev[k]));
+    return out;
+}
+
+ReliabilitySummary summarize_reliability(const design::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                         const ReliabilityOptions& options, const ReliabilityEvaluations& all) {
+    check_study(problem, options);
+    ensure(all.first_sample == 0 && all.samples_um.size() == options.samples && all.fixed_um.size() == fixed_designs(),
+           "summarize_reliability", "evaluations", all.samples_um.size(), "the rule: every sample of the study");
     const PairGeometry& g = problem.model().geometry();
-    (void)options.tolerance.check_against(g, problem.torque(), "reliability", "tol_mag_um", "tol_roll_deg", "within");
     ReliabilitySummary st;
     st.options = options;
     st.nominal = nominal;
@@ -176,24 +212,22 @@ ReliabilitySummary run_reliability(const design::GearReliefProblem& problem, con
     st.torque_Nmm = problem.torque();
     st.warnings = g.warnings;
     const ReliefParameters sigma = options.tolerance.sigmas();
-    draw_samples(st, sigma, g);
-    const std::vector<std::vector<double>> points = study_points(st, problem, sigma);
-    st.exact_evaluations = points.size();
-
-    const auto t0 = std::chrono::steady_clock::now();
-    opt::EvaluationRecorder recorder(problem);
-    const std::vector<opt::Evaluation> ev = recorder.evaluate_batch(points, options.threads);
-    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!ev[0].ok) throw NumericalError("reliability: the nominal design's load sharing did not converge");
-    if (!ev[1].ok) throw NumericalError("reliability: the unmodified pair's load sharing did not converge");
-    st.nominal_um = ev[0].value;
-    st.baseline_um = ev[1].value;
+    st.samples = draw_samples(options, st.nominal_parameters, sigma, g, 0, options.samples);
+    for (const Sample& s : st.samples) {
+        st.ends_clamped += s.parameters.ends_clamped;
+        st.overlaps_merged += s.parameters.overlaps_merged;
+        st.negative_magnitudes += s.parameters.negative_magnitudes;
+    }
+    st.exact_evaluations = fixed_designs() + options.samples;
+    st.seconds = all.seconds;
+    if (!all.fixed_um[0]) throw NumericalError("reliability: the nominal design's load sharing did not converge");
+    if (!all.fixed_um[1]) throw NumericalError("reliability: the unmodified pair's load sharing did not converge");
+    st.nominal_um = *all.fixed_um[0];
+    st.baseline_um = *all.fixed_um[1];
 
     std::vector<double> pp;  // the successful samples' p-p
-    for (std::size_t k = 0; k < options.samples; ++k) {
-        const opt::Evaluation& e = ev[first_sample() + k];
-        if (e.ok) st.samples[k].peak_to_peak_um = e.value, pp.push_back(e.value);
-    }
+    for (std::size_t k = 0; k < options.samples; ++k)
+        if (const auto& v = all.samples_um[k]) st.samples[k].peak_to_peak_um = *v, pp.push_back(*v);
     st.evaluated = pp.size();
     st.failed = options.samples - pp.size();
     if (pp.size() < 2)
@@ -201,8 +235,14 @@ ReliabilitySummary run_reliability(const design::GearReliefProblem& problem, con
                              std::to_string(options.samples) + " samples converged in the load sharing");
     sample_statistics(st, pp);
     increase_bands(st, pp);
-    sensitivities(st, ev, sigma);
+    sensitivities(st, all.fixed_um, sigma);
     return st;
+}
+
+ReliabilitySummary run_reliability(const design::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                   const ReliabilityOptions& options) {
+    return summarize_reliability(problem, nominal, options,
+                                 evaluate_reliability(problem, nominal, options, 0, options.samples));
 }
 
 }  // namespace gearopt::reliability

@@ -55,10 +55,11 @@ struct ToleranceModel {
     ReliefParameters sigmas() const;
 };
 
-/// `count` standard normal error sets, sample-major: sample k takes draws 8k..8k+7 in design-vector
-/// order (relief_parameter_list()), so the first samples of a larger run equal a smaller run with the
-/// same seed.
-std::vector<ReliefParameters> draw_standard_errors(std::size_t count, std::uint64_t seed);
+/// `count` standard normal error sets, sample-major: sample k takes draws 8k..8k+7 of the seed's stream in
+/// design-vector order (relief_parameter_list()), so the first samples of a larger run equal a smaller run
+/// with the same seed; with `first`, samples first .. first + count - 1 (the stream skipped to draw 8 first):
+/// a sample depends on the seed and its index alone, so a shard of a study draws exactly its samples.
+std::vector<ReliefParameters> draw_standard_errors(std::size_t count, std::uint64_t seed, std::size_t first = 0);
 
 /// Each quantity of `e` times the σ of the same quantity.
 ReliefParameters scaled(const ReliefParameters& e, const ReliefParameters& sigma);

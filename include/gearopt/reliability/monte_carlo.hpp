@@ -89,6 +89,28 @@ struct ReliabilitySummary {
 /// The Table-6 increase bands [%]: <0, 0-20, 20-40, 40-60, 60-80, 80-100, >100.
 std::vector<Band> table6_bands();
 
+/// The exact evaluations of a study, or of the block of its samples a shard owns (io/reliability_shard.hpp):
+/// the designs every part evaluates (the nominal design, the unmodified pair, then each quantity alone at
+/// −σ and at +σ, in list order) and the p-p of samples first_sample .. first_sample + samples_um.size() − 1.
+/// Sample k's errors depend on the seed and k alone (design::draw_standard_errors), so the parts of a study
+/// joined in sample order are the evaluations of the whole study.
+struct ReliabilityEvaluations {
+    std::vector<std::optional<double>> fixed_um;  ///< empty: the load sharing failed
+    std::size_t first_sample = 0;
+    std::vector<std::optional<double>> samples_um;  ///< empty: the load sharing failed
+    double seconds = 0;                             ///< wall time of the evaluations
+};
+
+/// Evaluates the fixed designs and samples first .. end − 1 of the study around `nominal` that `options`
+/// describes. Throws InputError if the options are invalid or not 0 <= first <= end <= options.samples.
+ReliabilityEvaluations evaluate_reliability(const design::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                            const ReliabilityOptions& options, std::size_t first, std::size_t end);
+
+/// The study from the evaluations of all its samples (first_sample 0, options.samples of them): the
+/// summary run_reliability returns, figure for figure. Throws as run_reliability.
+ReliabilitySummary summarize_reliability(const design::GearReliefProblem& problem, const ReliefDesign& nominal,
+                                         const ReliabilityOptions& options, const ReliabilityEvaluations& all);
+
 /// Runs the study around `nominal` (a design of `problem`, whose objective must be the peak to peak) at
 /// the problem's torque. Throws InputError if the options are invalid, NumericalError if the nominal or
 /// the unmodified pair fails or fewer than 2 samples succeed.
