@@ -324,11 +324,14 @@ void bench_break_even(BenchSummary& s) {
 }
 }  // namespace
 
-std::vector<BenchRun> run_benchmark_runs(const opt::Problem& problem, const BenchOptions& options) {
+std::vector<BenchRun> run_benchmark_runs(const opt::Problem& problem, const BenchOptions& options,
+                                         const std::function<bool(std::size_t run)>& keep) {
     options.validate();
     std::vector<BenchRun> runs;
+    std::size_t run = 0;
     for (const std::string& m : options.methods.empty() ? benchmark_methods() : options.methods)
         for (std::uint64_t seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
+            if (keep && !keep(run++)) continue;
             runs.push_back(run_method(problem, m, seed, options.budget, options.settings));
             if (options.on_run) options.on_run(runs.back());
         }

@@ -180,8 +180,11 @@ struct BenchSummary {
 /// bad options or an unknown method, NumericalError if no run found a design.
 [[nodiscard]] BenchSummary run_benchmark(const opt::Problem& problem, const opt::Problem& reference,
                                          const BenchOptions& options);
-/// The runs alone: every method of options (canonical order if empty), each with every seed.
-[[nodiscard]] std::vector<BenchRun> run_benchmark_runs(const opt::Problem& problem, const BenchOptions& options);
+/// The runs alone: every method of options (canonical order if empty), each with every seed; with `keep`,
+/// only the runs i it keeps, i indexing that method-major list (method k, seed first_seed + s is run
+/// k * seeds + s): a shard of a campaign (bench/shard.hpp).
+[[nodiscard]] std::vector<BenchRun> run_benchmark_runs(const opt::Problem& problem, const BenchOptions& options,
+                                                       const std::function<bool(std::size_t run)>& keep = {});
 /// The statistics of a complete set of runs (every method x seed of options, in any order; InputError
 /// naming a missing one); `eval_seconds` the measured cost of one exact evaluation.
 [[nodiscard]] BenchSummary summarize_benchmark(std::vector<BenchRun> runs, const opt::Problem& reference,
