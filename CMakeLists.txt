@@ -85,6 +85,7 @@ file(GLOB GEAROPT_BENCH_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/
 add_library(gearopt_bench STATIC ${GEAROPT_BENCH_LIB_SOURCES})
 target_link_libraries(gearopt_bench PUBLIC gearopt_lib
   PRIVATE nlohmann_json::nlohmann_json gearopt_warnings PkgConfig::NLOPT_CXX)
+target_include_directories(gearopt_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/shard_json.hpp (private)
 if(Pagmo_FOUND)
   target_link_libraries(gearopt_bench PRIVATE Pagmo::pagmo)
   target_compile_definitions(gearopt_bench PRIVATE GEAROPT_HAVE_PAGMO=1)

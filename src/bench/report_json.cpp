@@ -107,6 +107,7 @@ nlohmann::json bench_json_object(const BenchSummary& s, const BenchFacts& f) {
     bench_break_even_json(s, j);
     j["wall_time_s"] = f.wall_s;
     j["warnings"] = f.warnings;
+    if (!f.merged_from.empty()) j["merged_from_shards"] = f.merged_from;
     return j;
 }
 

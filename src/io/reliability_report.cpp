@@ -283,8 +283,11 @@ nlohmann::json reliability_json(const reliability::ReliabilitySummary& st, const
     return j;
 }
 
-std::string reliability_json_text(const reliability::ReliabilitySummary& s, const ReliabilityInput& input) {
-    return reliability_json(s, input).dump(2) + "\n";
+std::string reliability_json_text(const reliability::ReliabilitySummary& s, const ReliabilityInput& input,
+                                  const std::vector<std::string>& merged_from) {
+    nlohmann::json j = reliability_json(s, input);
+    if (!merged_from.empty()) j["merged_from_shards"] = merged_from;
+    return j.dump(2) + "\n";
 }
 
 }  // namespace gearopt::io

@@ -26,7 +26,7 @@ TEST_CASE("bench: report.html embeds both error plots and the console tables", "
     io::OutputDir out = io::OutputDir::create((tmp.path / "bench").string(), "bench");
     bench::write_bench_plots(out.staging_path(), s);
     const bench::BenchTables tables = bench::bench_tables(s);
-    const bench::BenchFacts facts{"branin.toml", "branin", 0.0, 1, 2, 0.0, 1.0, {}};
+    const bench::BenchFacts facts{"branin.toml", "branin", 0.0, 1, 2, 0.0, 1.0, {}, {}};
     io::write_html_report(out.file("report.html"),
                           bench::bench_html_report(s, facts, tables, out.staging_path(), "gearopt bench x"));
     const auto dir = out.commit();

@@ -19,6 +19,7 @@ struct BenchFacts {
     unsigned hardware_threads = 0;
     double compliance_s = 0.0, wall_s = 0.0;
     std::vector<std::string> warnings;
+    std::vector<std::string> merged_from;  ///< the shards a gearopt merge joined (io::shards_used); empty: not a merge
 };
 
 /// bench.json as text (built with nlohmann in src/bench/report_json.cpp, so the command needs no JSON header).

@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gearopt::io {
 
@@ -35,8 +36,10 @@ std::string reliability_statistics_text(const reliability::ReliabilitySummary& s
 /// Second part: the Table-6 bands, the sensitivity table, the most sensitive quantity and the cost.
 std::string reliability_tables_text(const reliability::ReliabilitySummary& s);
 
-/// reliability.json (reliability_json of src/io/json_reports.hpp), indented, with a final newline.
-std::string reliability_json_text(const reliability::ReliabilitySummary& s, const ReliabilityInput& input);
+/// reliability.json (reliability_json of src/io/json_reports.hpp), indented, with a final newline;
+/// `merged_from`: the shards a gearopt merge joined (io::shards_used), written as merged_from_shards.
+std::string reliability_json_text(const reliability::ReliabilitySummary& s, const ReliabilityInput& input,
+                                  const std::vector<std::string>& merged_from = {});
 
 /// samples.csv: per sample the errors, the perturbed design and its p-p (design-vector order).
 std::string reliability_samples_csv(const reliability::ReliabilitySummary& s);
