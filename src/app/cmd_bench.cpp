@@ -1,9 +1,11 @@
 // `gearopt bench [CONFIG...] [--panel DIR] [--seeds N] [--budget N] [--methods LIST] [--quick] [--extra-cost-ms X]
-// [--threads N] [--out DIR]`: for each pair, every method x seed on the same exact evaluator and the case's own
-// objective (the mesh model is built once per pair and shared); with several pairs, data profiles across them;
-// error against exact evaluations and against wall time, evaluations / time to 1 % and 5 %, and the
-// break-even exact-evaluation cost of the surrogate GA against the paper's GA (bench::run_benchmark).
-// Writes bench.json, traces.csv, summary.csv and SVG plots. The command parses, calls, prints and writes.
+// [--threads N] [--shard K/N] [--out DIR]`: for each pair, every method x seed on the same exact evaluator and the
+// case's own objective (the mesh model is built once per pair and shared); with several pairs, data profiles across
+// them; error against exact evaluations and against wall time, evaluations / time to 1 % and 5 %, and the break-even
+// exact-evaluation cost of the surrogate GA against the paper's GA (bench::run_benchmark). Writes bench.json,
+// traces.csv, summary.csv and SVG plots. The command parses, calls, prints and writes. With --shard K/N it runs its
+// part of the runs only (cmd_bench_shard.cpp, which also holds the merge).
+#include "cmd_bench.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 
@@ -32,18 +34,6 @@
 namespace gearopt::app {
 
 namespace {
-struct BenchCli {
-    std::vector<std::string> configs;
-    std::optional<std::string> panel, best_known_file;
-    std::optional<long long> seeds, budget;
-    long long first_seed = 1;
-    std::optional<double> best_known;
-    std::optional<std::string> methods, out;
-    bool quick = false;
-    double extra_cost_ms = 0.0;
-    int threads = 1;
-};
-
 std::vector<std::string> split_methods(const std::string& list) {
     std::vector<std::string> out;
     std::stringstream s(list);
@@ -52,8 +42,8 @@ std::vector<std::string> split_methods(const std::string& list) {
         if (!m.empty()) out.push_back(m);
     return out;
 }
+}  // namespace
 
-/// The command line as BenchOptions (without the case's settings), checked with the option names.
 bench::BenchOptions bench_options(const BenchCli& o) {
     const long long seeds = o.seeds.value_or(o.quick ? 3 : 15);
     const long long budget = o.budget.value_or(o.quick ? 1000 : 5000);
@@ -86,7 +76,6 @@ bench::BenchOptions bench_options(const BenchCli& o) {
     return b;
 }
 
-/// The configs of the run: those given, then (with --panel) every *.toml of the folder in name order.
 std::vector<std::string> bench_configs(const BenchCli& o) {
     std::vector<std::string> configs = o.configs;
     if (o.panel) {
@@ -113,7 +102,7 @@ std::vector<std::string> bench_configs(const BenchCli& o) {
 }
 
 /// The best-known table: --best-known-file, else the panel's best_known.toml, else the one beside a single
-/// config; empty if there is none.
+/// config.
 std::pair<io::BestKnownTable, std::string> bench_best_known_table(const BenchCli& o,
                                                                   const std::vector<std::string>& configs) {
     std::string path;
@@ -129,17 +118,8 @@ std::pair<io::BestKnownTable, std::string> bench_best_known_table(const BenchCli
     return {io::read_best_known(path), path};
 }
 
-/// One pair's benchmark and what its report needs.
-struct PairBench {
-    std::string config, name;
-    bench::BenchSummary summary;
-    bench::BenchFacts facts;
-    std::optional<double> given;  ///< the best-known value it started from (--best-known or the table)
-};
-
-PairBench bench_pair(const BenchCli& o, const std::string& config, bench::BenchOptions b,
-                     const io::BestKnownTable& table) {
-    const auto t0 = std::chrono::steady_clock::now();
+void with_pair(const BenchCli& o, const std::string& config, bench::BenchOptions b,
+               const std::function<void(PairSetup&)>& use) {
     const io::Case c = io::load_case(config);
     require_analysable(c.geometry, config);
     const contact::EvaluatorSettings es = io::read_evaluator_settings(c.config);
@@ -155,11 +135,6 @@ PairBench bench_pair(const BenchCli& o, const std::string& config, bench::BenchO
     const opt::Problem& base = cp.target();
     const bench::DelayedProblem delayed(base, o.extra_cost_ms);
     const opt::Problem& problem = o.extra_cost_ms > 0.0 ? static_cast<const opt::Problem&>(delayed) : base;
-    PairBench pb;
-    pb.config = config;
-    pb.name = io::pair_name(config);
-    pb.given = o.best_known ? o.best_known : io::best_known_value(table, config, cp.objective_name());
-    b.best_known = pb.given;
     const std::size_t per_design = cp.ste_per_design();
     b.on_start = [&b, &o, per_design, &cp](double eval_s) {
         std::fprintf(stderr,
@@ -168,16 +143,49 @@ PairBench bench_pair(const BenchCli& o, const std::string& config, bench::BenchO
                      cp.objective_name().c_str(), 1e3 * eval_s, per_design, per_design == 1 ? "" : "s", o.extra_cost_ms,
                      b.methods.size(), b.seeds, b.budget);
     };
-    pb.summary = bench::run_benchmark(problem, base, b);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    pb.facts = bench::BenchFacts{config,
-                                 cp.objective_name(),
-                                 o.extra_cost_ms,
-                                 o.threads,
-                                 std::thread::hardware_concurrency(),
-                                 build.compliance_seconds,
-                                 wall,
-                                 c.geometry.warnings};
+    PairSetup setup{c, build, cp, problem, base, b};
+    use(setup);
+}
+
+void print_run(const bench::BenchRun& r) {
+    std::fprintf(stderr, "  %-20s seed %3llu: best %9.5f um  %5zu exact evals  %7.2f s\n", r.method.c_str(),
+                 static_cast<unsigned long long>(r.seed), r.best_value, r.trace.size(),
+                 r.trace.empty() ? 0.0 : r.trace.back().seconds);
+}
+
+namespace {
+/// One pair's benchmark and what its report needs.
+struct PairBench {
+    std::string config, name;
+    bench::BenchSummary summary;
+    bench::BenchFacts facts;
+    std::optional<double> given;  ///< the best-known value it started from (--best-known or the table)
+};
+
+/// `merged`: the pair's runs from shards (summarised, not run) and the shards' names.
+PairBench bench_pair(const BenchCli& o, const std::string& config, bench::BenchOptions b,
+                     const io::BestKnownTable& table, const bench::BenchShardPair* merged,
+                     const std::vector<std::string>& shards) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PairBench pb;
+    pb.config = config;
+    pb.name = io::pair_name(config);
+    with_pair(o, config, std::move(b), [&](PairSetup& s) {
+        pb.given = o.best_known ? o.best_known : io::best_known_value(table, config, s.cp.objective_name());
+        s.options.best_known = pb.given;
+        pb.summary = merged ? bench::summarize_benchmark(merged->runs, s.reference, s.options, merged->eval_seconds)
+                            : bench::run_benchmark(s.problem, s.reference, s.options);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        pb.facts = bench::BenchFacts{config,
+                                     s.cp.objective_name(),
+                                     o.extra_cost_ms,
+                                     o.threads,
+                                     std::thread::hardware_concurrency(),
+                                     s.build.compliance_seconds,
+                                     wall + (merged ? merged->wall_s : 0.0),
+                                     s.c.geometry.warnings,
+                                     shards};
+    });
     return pb;
 }
 
@@ -216,7 +224,10 @@ void write_pair(const std::filesystem::path& folder, const PairBench& p) {
         bench::bench_html_report(p.summary, p.facts, bench::bench_tables(p.summary), folder, command_line()));
 }
 
-int run_bench(const BenchCli& o) {
+}  // namespace
+
+int run_bench(const BenchCli& o, const MergedBench* merged) {
+    if (o.shard && !merged) return run_bench_shard(o);
     const auto t_start = std::chrono::steady_clock::now();
     const bench::BenchOptions b = bench_options(o);
     const std::vector<std::string> configs = bench_configs(o);
@@ -224,11 +235,7 @@ int run_bench(const BenchCli& o) {
     for (const std::string& config : configs) (void)io::load_case(config);  // every input checked before any run
     io::OutputDir out = open_output(o.out, "bench");
     bench::BenchOptions progress = b;
-    progress.on_run = [](const bench::BenchRun& r) {
-        std::fprintf(stderr, "  %-20s seed %3llu: best %9.5f um  %5zu exact evals  %7.2f s\n", r.method.c_str(),
-                     static_cast<unsigned long long>(r.seed), r.best_value, r.trace.size(),
-                     r.trace.empty() ? 0.0 : r.trace.back().seconds);
-    };
+    progress.on_run = print_run;
     progress.on_refine = [](const bench::BenchRun& best) {
         std::cerr << "gearopt bench: refining the best-known value (BOBYQA, 3000 evaluations, from the best point of "
                   << best.method << " seed " << best.seed << ")...\n";
@@ -237,7 +244,8 @@ int run_bench(const BenchCli& o) {
     for (std::size_t i = 0; i < configs.size(); ++i) {
         if (configs.size() > 1)
             std::fprintf(stderr, "gearopt bench: pair %zu of %zu, %s\n", i + 1, configs.size(), configs[i].c_str());
-        pairs.push_back(bench_pair(o, configs[i], progress, table));
+        pairs.push_back(bench_pair(o, configs[i], progress, table, merged ? &merged->pairs.at(i) : nullptr,
+                                   merged ? merged->shards : std::vector<std::string>{}));
         print_pair(pairs.back());
         std::cout << "\n";
     }
@@ -293,7 +301,6 @@ int run_bench(const BenchCli& o) {
                      "pairs/NAME/...}\n";
     return 0;
 }
-}  // namespace
 
 Command register_bench(CLI::App& app) {
     auto o = std::make_shared<BenchCli>();
@@ -332,6 +339,12 @@ Command register_bench(CLI::App& app) {
     sub->add_option("--threads", o->threads,
                     "threads for the GA populations' exact evaluations (default 1: every method sequential, so wall "
                     "times compare; 0 = all cores)");
+    sub->add_option("--shard", o->shard,
+                    "run only shard K of N (0 <= K < N) of the campaign's runs: the runs pair x method x seed in "
+                    "that order, run i in shard i mod N; writes shard.json (inputs fingerprint and raw runs) into "
+                    "--out, not the tables; gearopt merge joins the N shard folders into the outputs of the whole "
+                    "run (see docs/user_guide.md, Campaigns on a cluster)")
+        ->type_name("K/N");
     add_out_option(sub, o->out);
     sub->footer("Methods:\n" + table + "\n" + sub->get_footer());
     return {sub, [o] { return run_bench(*o); }};

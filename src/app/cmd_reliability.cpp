@@ -1,9 +1,11 @@
 // `gearopt reliability RESULT.json [--config CONFIG] [--samples N] [--tol-mag-um T] [--tol-roll-deg T]
-// [--within P] [--seed N] [--threads N] [--out DIR]`: Monte Carlo of an optimum under manufacturing
+// [--within P] [--seed N] [--threads N] [--shard K/N] [--out DIR]`: Monte Carlo of an optimum under manufacturing
 // errors (paper §6, Table 6). The command parses its options, reads the inputs, calls the library
 // (reliability::run_reliability, reliability/monte_carlo.hpp), prints and writes reliability.json,
 // samples.csv and the SVG plots (io/reliability_report.hpp). The result must come from the gear pair of
-// CONFIG (its recorded geometry is compared).
+// CONFIG (its recorded geometry is compared). With --shard K/N it evaluates its block of samples only
+// (cmd_reliability_shard.cpp, which also holds the merge).
+#include "cmd_reliability.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 
@@ -21,15 +23,6 @@
 namespace gearopt::app {
 
 namespace {
-struct ReliabilityArgs {
-    std::string result;
-    std::optional<std::string> config, out;
-    long long samples = 100;
-    double tol_mag_um = 1.0, tol_roll_deg = 0.2, within = 0.9;
-    long long seed = 1;
-    int threads = 0;
-};
-
 // The library's options from the command line (signed values checked before they are converted).
 reliability::ReliabilityOptions reliability_options(const ReliabilityArgs& o) {
     reliability::ReliabilityOptions rs;
@@ -46,8 +39,12 @@ reliability::ReliabilityOptions reliability_options(const ReliabilityArgs& o) {
     return rs;
 }
 
-int run_reliability(const ReliabilityArgs& o) {
+}  // namespace
+
+int run_reliability(const ReliabilityArgs& o, const MergedReliability* merged) {
     const reliability::ReliabilityOptions options = reliability_options(o);
+    const std::optional<io::Shard> shard =
+        o.shard ? std::optional(io::parse_shard(*o.shard, "gearopt reliability", "--shard")) : std::nullopt;
     io::ReliabilityInput in = io::read_reliability_input(o.result, o.config);
     // The tolerances against the pair, before the FE; warnings go with the geometry's into reliability.json.
     for (auto& w : options.tolerance.check_against(in.config.geometry, in.torque_Nmm, "gearopt reliability",
@@ -60,14 +57,18 @@ int run_reliability(const ReliabilityArgs& o) {
     const contact::MeshModelBuild build = build_model("reliability", in.config.geometry, es, in.config_path);
     const design::GearReliefProblem problem(build.model, in.nominal.shape, design::GearObjective::peak_to_peak,
                                             in.torque_Nmm);
-    const reliability::ReliabilitySummary summary = reliability::run_reliability(problem, in.nominal, options);
+    if (shard) return run_reliability_shard(o, *shard, options, in, problem, out);
+    const reliability::ReliabilitySummary summary =
+        merged ? reliability::summarize_reliability(problem, in.nominal, options, merged->evaluations)
+               : reliability::run_reliability(problem, in.nominal, options);
 
     std::cout << io::reliability_statistics_text(summary);
     if (in.recorded_peak_to_peak_um && !summary.reproduces(*in.recorded_peak_to_peak_um))
         std::cerr << "gearopt: warning: the nominal p-p " << summary.nominal_um << " um differs from the result's "
                   << *in.recorded_peak_to_peak_um << " um (other evaluator settings?)\n";
     std::cout << io::reliability_tables_text(summary);
-    io::write_text(out.file("reliability.json"), io::reliability_json_text(summary, in));
+    io::write_text(out.file("reliability.json"),
+                   io::reliability_json_text(summary, in, merged ? merged->shards : std::vector<std::string>{}));
     io::write_text(out.file("samples.csv"), io::reliability_samples_csv(summary));
     const std::string context = io::case_context(in.config.config, in.torque_Nmm);
     io::write_plot(out.file("histogram"), io::reliability_histogram_plot(summary, context));
@@ -81,7 +82,6 @@ int run_reliability(const ReliabilityArgs& o) {
               << "/{report.html, reliability.json, samples.csv, histogram.svg, bands.svg, sensitivity.svg}\n";
     return 0;
 }
-}  // namespace
 
 Command register_reliability(CLI::App& app) {
     auto o = std::make_shared<ReliabilityArgs>();
@@ -101,6 +101,13 @@ Command register_reliability(CLI::App& app) {
     sub->add_option("--seed", o->seed, "random seed of the errors (default 1)");
     sub->add_option("--threads", o->threads,
                     "threads for the exact evaluations (0 = all cores); results do not depend on it");
+    sub->add_option("--shard", o->shard,
+                    "evaluate only shard K of N (0 <= K < N): the block of sample indices floor(K S / N) .. "
+                    "floor((K + 1) S / N) - 1 of the S samples (a sample's errors depend on --seed and its index "
+                    "alone, so the shards hold exactly the unsharded run's samples); writes shard.json (inputs "
+                    "fingerprint and the samples' p-p) into --out, not the report; gearopt merge joins the N shard "
+                    "folders into the outputs of the whole study")
+        ->type_name("K/N");
     add_out_option(sub, o->out);
     return {sub, [o] { return run_reliability(*o); }};
 }

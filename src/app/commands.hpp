@@ -36,6 +36,7 @@ Command register_dynamics(CLI::App& app);
 Command register_reliability(CLI::App& app);
 Command register_bench(CLI::App& app);
 Command register_harris(CLI::App& app);
+Command register_merge(CLI::App& app);
 
 inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_geometry(app));
@@ -45,6 +46,7 @@ inline void register_all(CLI::App& app, CommandList& list) {
     list.push_back(register_reliability(app));
     list.push_back(register_bench(app));
     list.push_back(register_harris(app));
+    list.push_back(register_merge(app));
 }
 
 }  // namespace gearopt::app

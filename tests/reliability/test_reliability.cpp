@@ -1,6 +1,7 @@
 // Reliability Monte Carlo: the tolerance model (σ, quantile accuracy, seeded draws, out-of-range
-// perturbations), determinism across thread counts, the 1/√N fall of the standard error, and the CLI
-// (outputs and refusals). FE on a coarse mesh (refinement 0.5) with the shared test cache.
+// perturbations), determinism across thread counts, the 1/√N fall of the standard error, shards merged into
+// the unsharded study, and the CLI (outputs and refusals). FE on a coarse mesh (refinement 0.5) with the shared test
+// cache.
 #include <catch2/catch.hpp>
 
 #include "support/test_support.hpp"
@@ -8,7 +9,9 @@
 #include <gearopt/common/units.hpp>
 #include <gearopt/geometry/relief_parameters.hpp>
 #include <gearopt/io/reliability_report.hpp>
+#include <gearopt/io/reliability_shard.hpp>
 #include <gearopt/io/report.hpp>
+#include <gearopt/io/shard.hpp>
 #include <gearopt/reliability/monte_carlo.hpp>
 #include "io/json_reports.hpp"  // private: the JSON builders (nlohmann)
 
@@ -423,4 +426,108 @@ TEST_CASE("gearopt reliability and the robust objective refuse an error band bey
     CHECK_THAT(out, Contains("robust.tol_mag_um = 1000000000 violates"));
     CHECK_THAT(out, !Contains("flank compliance"));
     CHECK_FALSE(std::filesystem::exists(dir));
+}
+
+TEST_CASE("seeded draws of a block of samples are those samples of the whole draw", "[reliability][random][shard]") {
+    const auto all = design::draw_standard_errors(50, 42);
+    for (std::size_t first : {0, 1, 17, 49}) {
+        const auto block = design::draw_standard_errors(50 - first, 42, first);
+        for (std::size_t k = 0; k < block.size(); ++k) CHECK(block[k] == all[first + k]);
+    }
+}
+
+TEST_CASE("reliability: a study merged from shards equals the unsharded study", "[reliability][montecarlo][shard]") {
+    CheapCase cc;
+    reliability::ReliabilityOptions s;
+    s.samples = 30;
+    s.seed = 7;
+    s.threads = 2;
+    const ReliefDesign nominal = cc.problem.design(kNominal);
+    const auto whole = reliability::run_reliability(cc.problem, nominal, s);
+
+    // Four shards through their shard.json files, given to the merge out of order.
+    test::TempDir tmp;
+    std::vector<io::ReliabilityShard> read;
+    for (std::size_t k : {3, 1, 0, 2}) {
+        io::ReliabilityShard sh;
+        sh.header = {"reliability", {k, 4}, {{"samples", "30"}}, "test", ""};
+        sh.campaign.options = s;
+        const io::ShardBlock b = io::shard_block(sh.header.shard, s.samples);
+        sh.evaluations = reliability::evaluate_reliability(cc.problem, nominal, s, b.first, b.end);
+        const auto dir = tmp.path / ("shard" + std::to_string(k));
+        std::filesystem::create_directories(dir);
+        io::write_text(dir / "shard.json", io::reliability_shard_json_text(sh));
+        read.push_back(io::read_reliability_shard(dir));
+        CHECK(read.back().evaluations.samples_um == sh.evaluations.samples_um);  // bit for bit
+        CHECK(read.back().evaluations.fixed_um == sh.evaluations.fixed_um);
+    }
+    const auto joined = reliability::summarize_reliability(cc.problem, nominal, s, io::merge_reliability_shards(read));
+    REQUIRE(joined.samples.size() == whole.samples.size());
+    for (std::size_t k = 0; k < whole.samples.size(); ++k) {
+        CHECK(joined.samples[k].error == whole.samples[k].error);
+        CHECK(joined.samples[k].peak_to_peak_um == whole.samples[k].peak_to_peak_um);
+    }
+    CHECK(joined.nominal_um == whole.nominal_um);
+    CHECK(joined.baseline_um == whole.baseline_um);
+    CHECK(joined.mean_um == whole.mean_um);
+    CHECK(joined.std_um == whole.std_um);
+    CHECK(joined.min_um == whole.min_um);
+    CHECK(joined.max_um == whole.max_um);
+    CHECK(joined.exact_evaluations == whole.exact_evaluations);
+    CHECK(joined.ends_clamped == whole.ends_clamped);
+    for (std::size_t i = 0; i < whole.bands.size(); ++i)
+        CHECK(joined.bands[i].probability_empirical == whole.bands[i].probability_empirical);
+    for (std::size_t i = 0; i < whole.sensitivity.size(); ++i) {
+        CHECK(joined.sensitivity[i].index_um == whole.sensitivity[i].index_um);
+        CHECK(joined.sensitivity[i].correlation == whole.sensitivity[i].correlation);
+    }
+    CHECK(joined.most_sensitive == whole.most_sensitive);
+
+    // A shard whose block is not its own, or whose fixed designs differ: refused, naming it.
+    std::vector<io::ReliabilityShard> bad = read;
+    bad[0].evaluations.first_sample += 1;
+    CHECK_THROWS_WITH(io::merge_reliability_shards(bad), Contains("shard3/shard.json: samples = ") &&
+                                                             Contains("violates the rule: the block of shard 3/4"));
+    bad = read;
+    bad[1].evaluations.fixed_um[0] = 1.0;
+    CHECK_THROWS_WITH(io::merge_reliability_shards(bad), Contains("shard1/shard.json: fixed_designs_um"));
+    bad = read;
+    bad.pop_back();
+    CHECK_THROWS_WITH(io::merge_reliability_shards(bad), Contains("missing shards = 2/4"));
+}
+
+TEST_CASE("gearopt reliability in 3 shards, merged, writes the reliability.json and samples.csv of one run",
+          "[reliability][cli][shard]") {
+    setenv("GEAROPT_CACHE_DIR", test::test_cache_dir().c_str(), 1);
+    test::TempDir tmp;
+    std::string result, out;
+    write_case_and_result(tmp, result);
+    const std::string whole = (tmp.path / "whole").string(), merged = (tmp.path / "merged").string();
+    const std::string run = "reliability " + result + " --samples 12 --seed 3 ";
+    REQUIRE(test::run_gearopt(run + "--out " + whole, out, tmp) == 0);
+    std::string dirs;
+    for (int k = 0; k < 3; ++k) {
+        const std::string dir = (tmp.path / "s").string() + std::to_string(k);
+        REQUIRE(test::run_gearopt(run + "--shard " + std::to_string(k) + "/3 --out " + dir, out, tmp) == 0);
+        CHECK_THAT(out, Contains("shard " + dir.substr(dir.size() - 1) + "/3 done: 4 samples"));
+        CHECK_FALSE(std::filesystem::exists(dir + "/reliability.json"));
+        dirs += " " + dir;
+    }
+    // Another seed is another study: refused, naming the shard.
+    const std::string other = (tmp.path / "other").string();
+    REQUIRE(test::run_gearopt("reliability " + result + " --samples 12 --seed 4 --shard 2/3 --out " + other, out,
+                              tmp) == 0);
+    CHECK(test::run_gearopt("merge " + (tmp.path / "s0").string() + " " + (tmp.path / "s1").string() + " " + other, out,
+                            tmp) == 2);
+    CHECK_THAT(out,
+               Contains(other + "/shard.json: inputs.seed = 4 violates the rule: the inputs of every shard equal"));
+
+    REQUIRE(test::run_gearopt("merge" + dirs + " --out " + merged, out, tmp) == 0);
+    CHECK_THAT(out, Contains("gearopt merge: 3 shards of one gearopt reliability study") && Contains("2/3 ("));
+    auto a = nlohmann::json::parse(test::read_file(whole + "/reliability.json"));
+    auto b = nlohmann::json::parse(test::read_file(merged + "/reliability.json"));
+    CHECK(b["merged_from_shards"].size() == 3);
+    for (const char* key : {"wall_time_s", "merged_from_shards"}) a.erase(key), b.erase(key);
+    CHECK(a == b);
+    CHECK(test::read_file(whole + "/samples.csv") == test::read_file(merged + "/samples.csv"));
 }
