@@ -142,6 +142,10 @@ if(GEAROPT_BUILD_TESTS)
   # Every reference to a section of docs/theory.md and every link of the documents resolves.
   add_test(NAME references COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_references.py)
   set_tests_properties(references PROPERTIES LABELS docs)
+  # A sharded bench run by a real engine (GNU parallel, else xargs -P 2), merged and compared with the
+  # unsharded run (scripts/check_shards.sh; slow tier: a few seconds once the compliance is cached).
+  add_test(NAME shard_engine COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_shards.sh $<TARGET_FILE:gearopt>)
+  set_tests_properties(shard_engine PROPERTIES LABELS "slow;engine")
   get_property(GEAROPT_ALL_TESTS DIRECTORY PROPERTY TESTS)
   set_tests_properties(${GEAROPT_ALL_TESTS} PROPERTIES ENVIRONMENT "GEAROPT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
 endif()

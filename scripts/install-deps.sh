@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs gearopt's build and run dependencies from Debian 12 packages (chromium: CI renders the
-# report.html of a run headless, scripts/check_report.sh; a reader opens it in any browser). Idempotent:
+# report.html of a run headless, scripts/check_report.sh; a reader opens it in any browser; GNU parallel:
+# CI runs a sharded bench through it, scripts/check_shards.sh). Idempotent:
 # packages that are already present are skipped by apt-get, and the package index is refreshed only when a
 # package is missing.
 set -euo pipefail
@@ -12,6 +13,7 @@ packages=(
   gnuplot-nox libopenblas0-pthread
   chromium fonts-dejavu-core
   libpagmo-dev python3 python3-numpy python3-sklearn
+  parallel
 )
 
 missing=()
