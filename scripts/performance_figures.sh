@@ -13,10 +13,14 @@
 # Everything is written into a temporary folder that is removed at the end; the FE compliance cache is
 # $GEAROPT_CACHE_DIR if set, else a folder inside that temporary one (the first FE build then takes a
 # few seconds). Nothing is written into the repository.
-# In the printed commands, gearopt is build/release/gearopt and OUT/ the temporary folder; CASE_D is the
-# default case D optimum (`gearopt optimize configs/paper_case_d.toml`, seed 1), the RESULT.json of the
-# README's reliability, resolution, robust, dynamics and Harris figures; PREV_D the previous default's
-# optimum (the same run without basin hopping, `[optimizer] hop_fraction = 0`), which the README compares.
+# In the printed commands, gearopt is build/release/gearopt and OUT/ the temporary folder. CASE_D is the
+# case D optimum of seed 1 run to its convergence stop (configs/paper_case_d.toml with `[optimizer]
+# max_seconds = 0`: no time limit, so the run, its count of evaluations included, does not depend on the
+# machine's load), the RESULT.json of the resolution, reliability, robust, dynamics and Harris figures; the
+# script checks that it does not depend on --threads and that the default run (`gearopt optimize
+# configs/paper_case_d.toml --seed 1`, stopped by its 10 s limit, so its count of evaluations varies with
+# the load) reaches the same design. PAPER_D is the same converged run in the paper's design space
+# (`[design_space] manufacturing_limits = false`), for the cost of the manufacturing limits.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -24,7 +28,7 @@ quick=0
 for arg in "$@"; do
   case $arg in
     --quick) quick=1 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "performance_figures.sh: unknown argument '$arg' (use --quick or --help)" >&2; exit 1 ;;
   esac
 done
@@ -72,9 +76,40 @@ else
   echo "    exit $?:"; pick ste_big 'torque'
 fi
 
-section "Results table: case D, default run (seed 1); CASE_D below"
-run opt_d "$bin" optimize configs/paper_case_d.toml --seed 1 --out "$W/CASE_D"
+section "Results table: case D (seed 1) run to its convergence stop (CASE_D), and the default run"
+sed 's/^\[optimizer\]$/[optimizer]\nmax_seconds = 0/' configs/paper_case_d.toml >"$W/case_d.toml"
+grep -q '^max_seconds = 0$' "$W/case_d.toml" || { echo "performance_figures.sh: could not set max_seconds = 0" >&2; exit 1; }
+printf '    (OUT/case_d.toml: configs/paper_case_d.toml with [optimizer] max_seconds = 0)\n'
+run opt_d "$bin" optimize "$W/case_d.toml" --seed 1 --out "$W/CASE_D"
 pick opt_d '^pipeline:|p-p \[um\]|objective '
+run opt_d_t1 "$bin" optimize "$W/case_d.toml" --seed 1 --threads 1 --out "$W/CASE_D_T1"
+pick opt_d_t1 'objective '
+run opt_d_def "$bin" optimize configs/paper_case_d.toml --seed 1 --out "$W/DEFAULT_D"
+pick opt_d_def '^pipeline:|p-p \[um\]|objective '
+# same A B [KEYS]: the largest difference of the design parameters of two result.json (all of them, or
+# those whose name matches the regex KEYS), their objectives and their counts of exact evaluations.
+same() {
+  py "$@" <<'PY'
+import json, re, sys
+w, a, b = sys.argv[1:4]
+keys = re.compile(sys.argv[4] if len(sys.argv) > 4 else ".")
+x, y = (json.load(open(f"{w}/{n}/result.json")) for n in (a, b))
+px, py_ = x["parameters"], y["parameters"]
+d = max(abs(px[k] - py_[k]) for k in px if keys.search(k))
+print(f"    {a} vs {b}: largest parameter difference {d:.3g} ({'the same design' if d < 1e-6 else 'DIFFERENT designs'}"
+      f"{'' if keys.pattern == '.' else ', parameters matching ' + keys.pattern}); objective "
+      f"{x['objective']['value']:.6f} / {y['objective']['value']:.6f} um; exact evaluations "
+      f"{x['exact_evaluations']} / {y['exact_evaluations']}; stop: {x['pipeline']['stop_reason']} / {y['pipeline']['stop_reason']}")
+PY
+}
+same CASE_D CASE_D_T1
+same CASE_D DEFAULT_D
+
+section "Paper design space (PAPER_D: OUT/case_d.toml with [design_space] manufacturing_limits = false)"
+printf '\n[design_space]\nmanufacturing_limits = false\n' | cat "$W/case_d.toml" - >"$W/paper_d.toml"
+run opt_paper "$bin" optimize "$W/paper_d.toml" --seed 1 --out "$W/PAPER_D"
+pick opt_paper '^pipeline: basin search|p-p \[um\]|objective '
+same CASE_D PAPER_D 'mag|root_start'
 
 if slow "Results: 10 seeds per strategy (the GA table)"; then
   printf '$ benchmarks/optimize_seeds.sh 10\n'
@@ -90,14 +125,6 @@ done
 section "Reliability of CASE_D (100 samples) and its band table"
 run rel "$bin" reliability "$W/CASE_D/result.json" --samples 100 --out "$W/rel"
 pick rel 'sigma|p-p \[um\]|better than nominal|^  (<0|[0-9]+-[0-9]+|>100) |^  [a-z]+\.[a-z_]+ +[0-9.]+ |most sensitive parameter'
-
-section "Previous default (PREV_D: configs/paper_case_d.toml with [optimizer] hop_fraction = 0, no basin hopping), for the comparisons"
-sed 's/^budget = 1000 /hop_fraction = 0\nbudget = 1000 /' configs/paper_case_d.toml >"$W/prev_d.toml"
-grep -q '^hop_fraction = 0$' "$W/prev_d.toml" || { echo "performance_figures.sh: could not set hop_fraction = 0" >&2; exit 1; }
-run opt_prev "$bin" optimize "$W/prev_d.toml" --seed 1 --out "$W/PREV_D"
-pick opt_prev '^pipeline:|p-p \[um\]|objective '
-run rel_prev "$bin" reliability "$W/PREV_D/result.json" --samples 100 --out "$W/rel_prev"
-pick rel_prev 'p-p \[um\]|better than nominal|most sensitive'
 
 # paired NAME_A NAME_B: mean of the per-sample difference of two reliability runs with the same draws.
 paired() {
@@ -121,9 +148,6 @@ for s in 2000 3000; do
   run "rel_d_$s" "$bin" reliability "$W/CASE_D/result.json" --samples 400 --seed "$s" --out "$W/nominal_$s"
   run "rel_r_$s" "$bin" reliability "$W/ROBUST/result.json" --samples 400 --seed "$s" --out "$W/robust_$s"
   paired "nominal_$s" "robust_$s"
-  run "rel_p_$s" "$bin" reliability "$W/PREV_D/result.json" --samples 400 --seed "$s" --out "$W/prev_$s"
-  paired "prev_$s" "nominal_$s"
-  paired "prev_$s" "robust_$s"
 done
 
 if slow "Robust design with 16 samples (configs/paper_case_d_robust.toml with [robust] samples = 16)"; then
@@ -134,7 +158,6 @@ if slow "Robust design with 16 samples (configs/paper_case_d_robust.toml with [r
   for s in 2000 3000; do
     run "rel_r16_$s" "$bin" reliability "$W/ROBUST16/result.json" --samples 400 --seed "$s" --out "$W/robust16_$s"
     paired "nominal_$s" "robust16_$s"
-    paired "prev_$s" "robust16_$s"
   done
 fi
 
@@ -209,11 +232,8 @@ fi
 section "Not re-measured by this script"
 open=0
 cat <<'EOF'
-    the optimizer-benchmark tables and notes of README's Performance section (gearopt bench; their
-    commands are quoted there, and so is the case D default run they quote); the STE jump on the tip edge
-    (1.3 um, 0.5 um with a 5 mm edge radius) and the 60-random-relief check of the curve's peak-to-peak
-    (tests of the contact stage); the historical figures the README marks as earlier (the mean-infill
-    experiment on seeds 11-20, the sampled optimum before the extremes were located, the earlier
-    16-sample robust runs, the default optimum before PREV_D, 1.5071 um, and its figures); the CI time
-    of the first 60 fuzz cases (.ci/run).
+    the optimizer-benchmark tables of docs/optimizer.md (gearopt bench; their commands are quoted
+    there); the build figures of docs/performance.md (clean builds, measured at the commits it names);
+    the historical figures it marks as earlier (the sampled optimum before the extremes were located);
+    the CI time of the first 60 fuzz cases (.ci/run).
 EOF
