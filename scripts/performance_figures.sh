@@ -6,8 +6,8 @@
 #
 # Usage (from anywhere; it works in the repository root): scripts/performance_figures.sh [--quick]
 #   --quick  skips the slow sections (marked [slow]: the 10-seed GA runs, the 16-sample robust variant,
-#            the fuzz run, bench_evaluator, the Kriging cross-check), about 0.5-1 min instead of about 4-15
-#            (2-core machine; 32 s and 267 s in the latest runs, load average about 4).
+#            the fuzz run, bench_evaluator, the Kriging cross-check), about 1-2 min instead of about 5-15
+#            (2-core machine; 99 s and 395 s in the latest runs, load average about 7-9).
 # Needs build/release/gearopt (and, for the slow sections, build/release/bench_evaluator and
 # build/release/bench_kriging_data; for the relief-units check build/release/gearopt_tests).
 # Everything is written into a temporary folder that is removed at the end; the FE compliance cache is
@@ -28,7 +28,7 @@ quick=0
 for arg in "$@"; do
   case $arg in
     --quick) quick=1 ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "performance_figures.sh: unknown argument '$arg' (use --quick or --help)" >&2; exit 1 ;;
   esac
 done
