@@ -35,8 +35,7 @@ TEST_CASE("best-known file: values per pair and objective, every bad entry named
     }
 }
 
-TEST_CASE("the shipped best-known files give every pair of their folder a value and how it was found",
-          "[io][bench]") {
+TEST_CASE("the shipped best-known files give every pair of their folder a value and how it was found", "[io][bench]") {
     for (const std::string folder : {"configs", "configs/panel"}) {
         INFO(folder);
         const io::BestKnownTable t = io::read_best_known(test::source_path(folder + "/best_known.toml"));
