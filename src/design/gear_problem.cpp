@@ -86,8 +86,14 @@ std::vector<double> GearReliefProblem::canonical(std::span<const double> x) cons
     const opt::Bounds& b = space_.full_bounds();
     const double ends[4] = {model_->geometry().roll1.tip, model_->geometry().roll1.sap, model_->geometry().roll2.tip,
                             model_->geometry().roll2.sap};
+    // A relief of no magnitude (to a nanometre, far below any resolution) has no start: it is set to the flank's
+    // end, so designs that differ only there are one design.
+    constexpr double kNoMagnitudeUm = 1e-3;
     for (std::size_t r = 0; r < 4; ++r)
-        if (f[2 * r + 1] <= 0.0) f[2 * r] = std::clamp(ends[r] * kDegPerRad, b.lower[2 * r], b.upper[2 * r]);
+        if (f[2 * r + 1] <= kNoMagnitudeUm) {
+            f[2 * r + 1] = 0.0;
+            f[2 * r] = std::clamp(ends[r] * kDegPerRad, b.lower[2 * r], b.upper[2 * r]);
+        }
     return space_.free(f);
 }
 

@@ -314,6 +314,10 @@ private:
                 hit = i;
                 break;
             }
+        // ... or one of the same value to the relative `improvement`: a flat valley, whose designs differ where the
+        // objective does not.
+        for (std::size_t i = 0; i < basins_.size() && hit == basins_.size(); ++i)
+            if (std::abs(value - basins_[i].value) <= o_.improvement * basins_[i].value) hit = i;
         if (hit == basins_.size()) {
             if (basins_.size() == kMaxBasins) {  // drop the worst basin
                 const auto worst = std::max_element(basins_.begin(), basins_.end(),
