@@ -88,6 +88,9 @@ design::GearOptimizeOptions optimize_options(const OptimizeCli& o, const io::Cas
 void print_pipeline_phases(const opt::OptimizeSummary& r) {
     if (!r.pipeline || r.status == opt::OptimizeStatus::no_feasible_point) return;
     const opt::PipelineResult& pr = *r.pipeline;
+    for (const opt::SurrogateDecision& d : pr.surrogate_decisions)
+        std::fprintf(stderr, "pipeline: surrogate for the %s %s (%s)\n", d.phase.c_str(), d.on ? "on" : "off",
+                     d.why.c_str());
     if (pr.ga_evaluations > 0)
         std::fprintf(stderr, "pipeline: surrogate GA %zu evals (best %.6f um)\n", pr.ga_evaluations, pr.ga_best);
     if (pr.cmaes_evaluations > 0)
@@ -210,7 +213,7 @@ int run_optimize(const OptimizeCli& o) {
 
     const io::OptimizeRunFacts facts{o.config, wall, build.compliance_seconds};
     io::write_text(out.file("result.json"), io::optimize_result_json_text(r, options, facts, c));
-    io::write_text(out.file("history.csv"), io::optimize_history_csv(r.run));
+    io::write_text(out.file("history.csv"), io::optimize_history_csv(r));
     const std::string context = io::case_context(c.config, options.torque_Nmm);
     io::write_optimize_plots(out, r, *build.model, context);
     io::write_plot(out.file("kchart"),

@@ -305,18 +305,31 @@ std::vector<BenchMethod> make_bench_registry() {
                         [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.0; }),
         pipeline_method("pipeline-cmaes", "pipeline with a CMA-ES phase on 30 % of the budget before the basin search",
                         [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.3; }),
+        pipeline_method("pipeline-surrogate",
+                        "pipeline with the surrogate on whatever the measured rule says (surrogate = \"on\")",
+                        [](opt::PipelineOptions& p) { p.surrogate = opt::SurrogateMode::on; }),
+        pipeline_method("pipeline-plain",
+                        "pipeline with the surrogate off (surrogate = \"off\": no GA phase, no "
+                        "pre-selection)",
+                        [](opt::PipelineOptions& p) { p.surrogate = opt::SurrogateMode::off; }),
         pipeline_method("pipeline-prescreen",
-                        "pipeline with a CMA-ES phase on 30 % whose offspring Kriging pre-selects (factor 6)",
-                        [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.3, p.cmaes.prescreen_factor = 6; }),
-        pipeline_method("pipeline-ga", "pipeline with a surrogate-GA screening phase on 25 % of the budget",
-                        [](opt::PipelineOptions& p) { p.ga_fraction = 0.25; }),
+                        "pipeline with a CMA-ES phase on 30 % whose offspring Kriging pre-selects (factor 6, on)",
+                        [](opt::PipelineOptions& p) {
+                            p.cmaes_fraction = 0.3, p.cmaes.prescreen_factor = 6;
+                            p.surrogate = opt::SurrogateMode::on;
+                        }),
+        pipeline_method("pipeline-ga", "pipeline with a surrogate-GA screening phase on 25 % of the budget (on)",
+                        [](opt::PipelineOptions& p) { p.ga_fraction = 0.25, p.surrogate = opt::SurrogateMode::on; }),
         pipeline_method("pipeline-noga",
                         "pipeline without the surrogate-GA screening phase (automatic for a smooth objective)",
                         [](opt::PipelineOptions& p) { p.ga_fraction = 0.0; }),
         pipeline_method("pipeline-bobyqa", "pipeline polishing with BOBYQA instead of the minimax trust region",
                         [](opt::PipelineOptions& p) { p.polish = opt::PolishKind::bobyqa; }),
-        pipeline_method("cmaes-ipop", "CMA-ES with IPOP restarts alone (no basin search, no polish)",
-                        [](opt::PipelineOptions& p) { p.ga_fraction = 0.0, p.polish = opt::PolishKind::none; }),
+        pipeline_method("cmaes-ipop", "CMA-ES with IPOP restarts alone (no basin search, no polish, no surrogate)",
+                        [](opt::PipelineOptions& p) {
+                            p.ga_fraction = 0.0, p.polish = opt::PolishKind::none;
+                            p.surrogate = opt::SurrogateMode::off;
+                        }),
         ga_method("paper-ga", "the paper's binary GA, every string evaluated exactly", opt::OptimizeStrategy::ga,
                   false),
         ga_method("paper-ga+polish", "the paper's GA, then the NLopt polish on polish_fraction of the budget",

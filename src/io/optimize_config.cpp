@@ -36,6 +36,13 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     p.ga_fraction = r.number_or(
         "ga_fraction", p.ga_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
         "ga_fraction = -1 (automatic) or 0 <= ga_fraction <= 0.9");
+    const std::string sm = r.string_or("surrogate", opt::to_string(p.surrogate), {"auto", "on", "off"});
+    p.surrogate = sm == "on"    ? opt::SurrogateMode::on
+                  : sm == "off" ? opt::SurrogateMode::off
+                                : opt::SurrogateMode::automatic;
+    p.surrogate_break_even = r.number_or(
+        "surrogate_break_even", p.surrogate_break_even, [](double v) { return v > 0 && v <= 1000; },
+        "0 < surrogate_break_even <= 1000");
     p.cmaes_fraction = r.number_or(
         "cmaes_fraction", p.cmaes_fraction, [](double v) { return v == -1 || (v >= 0 && v <= 0.9); },
         "cmaes_fraction = -1 (automatic) or 0 <= cmaes_fraction <= 0.9");
@@ -107,7 +114,7 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
         [](long long v) { return v >= 0 && v <= 100000; }, "0 (automatic) <= stall_generations <= 100000"));
     p.cmaes.prescreen_factor = static_cast<std::size_t>(r.integer_or(
         "prescreen_factor", static_cast<long long>(p.cmaes.prescreen_factor),
-        [](long long v) { return v >= 1 && v <= 100; }, "1 (off) <= prescreen_factor <= 100"));
+        [](long long v) { return v >= 1 && v <= 100; }, "1 (never) <= prescreen_factor <= 100"));
     p.cmaes.prescreen_points = static_cast<std::size_t>(r.integer_or(
         "prescreen_points", static_cast<long long>(p.cmaes.prescreen_points),
         [](long long v) { return v >= 10 && v <= 1000; }, "10 <= prescreen_points <= 1000"));

@@ -70,18 +70,46 @@ std::string optimize_report(const design::GearOptimizeSummary& s, const design::
     return t;
 }
 
-std::string optimize_history_csv(const opt::OptimizeSummary& r) {
-    CsvTable hist{{"generation", "best_um", "mean_um", "online_um", "offline_um", "exact_evaluations",
-                   "surrogate_predictions", "surrogate_rmse_um", "surrogate_rank_correlation", "wall_time_s"},
+std::string optimize_history_csv(const design::GearOptimizeSummary& s) {
+    const opt::OptimizeSummary& r = s.run;
+    CsvTable hist{{"phase", "step", "exact_evaluations", "best_um", "surrogate_predictions", "wall_time_s",
+                   "population_mean_um", "online_um", "offline_um", "surrogate_rmse_um", "surrogate_rank_correlation"},
                   {}};
-    std::size_t cum_pred = 0;
-    for (const auto& h : r.ga.history) {
-        if (h.surrogate) cum_pred += h.surrogate->novel_candidates;
-        hist.add({std::to_string(h.generation), num(h.best), num(h.mean), num(h.online), num(h.offline),
-                  std::to_string(h.evaluations), std::to_string(cum_pred),
-                  h.surrogate && h.surrogate->compared ? num(h.surrogate->rmse) : "",
-                  h.surrogate && h.surrogate->spearman ? num(*h.surrogate->spearman) : "", num(h.seconds)});
+    auto finite = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
+    // The GA's own columns of generation `g` (empty if it has none).
+    auto ga_columns = [&](std::size_t g) -> std::vector<std::string> {
+        if (g >= r.ga.history.size()) return {"", "", "", "", ""};
+        const opt::GenerationRecord& h = r.ga.history[g];
+        return {finite(h.mean), num(h.online), num(h.offline),
+                h.surrogate && h.surrogate->compared ? num(h.surrogate->rmse) : "",
+                h.surrogate && h.surrogate->spearman ? num(*h.surrogate->spearman) : ""};
+    };
+    auto add = [&](const std::string& phase, std::size_t step, std::size_t evaluations, double best,
+                   std::size_t predictions, double seconds, std::vector<std::string> ga) {
+        std::vector<std::string> row{phase,        std::to_string(step),        std::to_string(evaluations),
+                                     finite(best), std::to_string(predictions), num(seconds)};
+        row.insert(row.end(), ga.begin(), ga.end());
+        hist.add(row);
+    };
+    if (r.pipeline) {
+        for (const opt::PipelineHistoryRow& h : r.pipeline->history)
+            add(h.phase, h.step, h.evaluations, h.best, h.surrogate_predictions, h.seconds,
+                h.phase == "surrogate GA" ? ga_columns(h.step) : ga_columns(r.ga.history.size()));
+    } else {
+        const std::string phase = r.surrogate_predictions > 0 ? "surrogate GA" : "GA";
+        std::size_t cum_pred = 0;
+        for (const auto& h : r.ga.history) {
+            if (h.surrogate) cum_pred += h.surrogate->novel_candidates;
+            add(phase, h.generation, h.evaluations, h.best, cum_pred, h.seconds, ga_columns(h.generation));
+        }
+        if (r.polished)
+            add("polish", 0, r.evaluations, r.best_value, cum_pred, r.global_seconds + r.polish_seconds,
+                ga_columns(r.ga.history.size()));
     }
+    // The evaluations outside the search (the baseline, the case's relief, the certification of the optimum),
+    // counted on top of the budget; the value is the certified objective.
+    add("certification", 0, s.exact_evaluations, s.objective_value, r.surrogate_predictions, r.seconds,
+        ga_columns(r.ga.history.size()));
     return hist.str();
 }
 

@@ -109,6 +109,10 @@ HtmlSection search_section(const design::GearOptimizeSummary& s, const std::file
     if (r.pipeline) {
         const opt::PipelineResult& p = *r.pipeline;
         HtmlTable b{"Search details (basins)", {"quantity", "value"}, {}};
+        for (const opt::SurrogateDecision& d : p.surrogate_decisions)
+            b.rows.push_back({"surrogate for the " + d.phase, std::string(d.on ? "on" : "off") + ": " + d.why});
+        if (!p.surrogate_decisions.empty())
+            b.rows.push_back({"Kriging predictions (every reported value is exact)", count(p.surrogate_predictions)});
         if (p.ga_evaluations > 0) b.rows.push_back({"surrogate GA: best", decimals(p.ga_best, 6) + " µm"});
         b.rows.push_back({"CMA-ES runs (with restarts)", count(p.cmaes_runs)});
         if (p.cmaes_evaluations > 0) b.rows.push_back({"CMA-ES: best", decimals(p.cmaes_best, 6) + " µm"});
@@ -196,7 +200,9 @@ HtmlReport optimize_html_report(const design::GearOptimizeSummary& s, const desi
     r.sections.push_back({"Gear pair", {HtmlBlock::preformatted(calculation_sheet(g, s.design, c.config.title))}});
     r.sections.push_back(files_section(
         dir, {{"result.json", "every figure of the run: the optimum, before and after, the options"},
-              {"history.csv", "one row per GA generation (empty without a GA)"},
+              {"history.csv",
+               "one row per GA or CMA-ES generation, basin-search start and polish (exact evaluations, "
+               "best, Kriging predictions, wall time so far), then the certification"},
               {"modification_pinion.csv", "the pinion's manufacturing table: relief against diameter, tolerance band"},
               {"modification_gear.csv", "the gear's manufacturing table"},
               {"convergence.svg", "convergence plot"},

@@ -117,6 +117,22 @@ nlohmann::json optimize_result_json(const design::GearOptimizeSummary& s, const 
             {"basin_best_um", std::isfinite(pr.basin_best) ? nlohmann::json(pr.basin_best) : nlohmann::json(nullptr)},
             {"polish_evaluations", static_cast<long long>(pr.polish_evaluations)},
             {"stop_reason", pr.stop_reason}};
+        // What the surrogate rule decided and on which measured figures: with `[optimizer] surrogate` set to
+        // the decision ("on" / "off") and the same seed, the run is reproduced exactly.
+        nlohmann::json decisions = nlohmann::json::array();
+        for (const opt::SurrogateDecision& d : pr.surrogate_decisions)
+            decisions.push_back({{"phase", d.phase},
+                                 {"on", d.on},
+                                 {"measured", d.measured},
+                                 {"exact_evaluation_ms", 1e3 * d.exact_seconds},
+                                 {"exact_per_generation", static_cast<long long>(d.exact_per_generation)},
+                                 {"model_ms_per_generation", 1e3 * d.model_seconds},
+                                 {"ratio", d.measured ? nlohmann::json(d.ratio) : nlohmann::json(nullptr)},
+                                 {"break_even", d.threshold},
+                                 {"why", d.why}});
+        j["pipeline"]["surrogate"] = {{"mode", opt::to_string(o.optimize.pipeline.surrogate)},
+                                      {"predictions", static_cast<long long>(pr.surrogate_predictions)},
+                                      {"decisions", decisions}};
         j["basins"] = basin_report_json(pr.basins);
     }
     // The certified design's eight parameters (fixed ones included), by name.

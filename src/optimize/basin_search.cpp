@@ -109,6 +109,7 @@ public:
                 break;
             }
             run_start(next_start());
+            if (o_.on_start_done) o_.on_start_done();
         }
         res_.evaluations = rec_.evaluations() - e0;
         std::vector<std::size_t> order(basins_.size());

@@ -128,9 +128,19 @@ private:
     std::vector<double> y_;
 };
 
+// The pre-selection's gate, asked once per call (CmaesOptions::prescreen_gate), and the call's counts.
+struct CallState {
+    int allowed = -1;  // -1: not asked yet
+    std::size_t generations = 0, predictions = 0;
+    bool allowed_by(const CmaesOptions& o) {
+        if (allowed < 0) allowed = !o.prescreen_gate || o.prescreen_gate() ? 1 : 0;
+        return allowed == 1;
+    }
+};
+
 // One CMA-ES run from mean m0 with step sigma; returns when it terminates or the budget is spent.
 void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Eigen::VectorXd m, double sigma,
-             std::size_t lambda, std::size_t budget_end, Normal& normal) {
+             std::size_t lambda, std::size_t budget_end, Normal& normal, CallState& call) {
     const std::size_t n = static_cast<std::size_t>(m.size());
     const auto N = static_cast<Eigen::Index>(n);
     const Strategy s(n, lambda);
@@ -145,7 +155,7 @@ void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Ei
     std::vector<double> gen_best;
     for (std::size_t g = 0; rec.evaluations() < budget_end; ++g) {
         const std::size_t count = std::min(lambda, budget_end - rec.evaluations());
-        const std::size_t drawn = screen.active() ? o.prescreen_factor * lambda : count;
+        const std::size_t drawn = screen.active() && call.allowed_by(o) ? o.prescreen_factor * lambda : count;
         std::vector<Eigen::VectorXd> xs(drawn);
         std::vector<std::vector<double>> pts(drawn);
         for (std::size_t i = 0; i < drawn; ++i) {
@@ -158,6 +168,9 @@ void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Ei
         if (drawn > count) screen.select(xs, pts, count, g);
         const std::vector<Evaluation> es = rec.evaluate_batch(pts, o.threads);
         screen.add(pts, es);
+        ++call.generations;
+        if (drawn > count) call.predictions += drawn;
+        if (o.on_generation) o.on_generation(drawn > count ? drawn : 0);
         if (count < lambda) return;  // budget spent mid-generation
         std::vector<std::size_t> idx(lambda);
         std::iota(idx.begin(), idx.end(), std::size_t{0});
@@ -239,6 +252,7 @@ CmaesResult run_cmaes(EvaluationRecorder& recorder, const CmaesOptions& options)
     double best = kInf;
     std::vector<double> best_x;
     std::size_t random_runs = 0;
+    CallState call;
     while (recorder.evaluations() < end) {
         Eigen::VectorXd m(static_cast<Eigen::Index>(d));
         double sigma = options.sigma0;
@@ -255,11 +269,13 @@ CmaesResult run_cmaes(EvaluationRecorder& recorder, const CmaesOptions& options)
             ++random_runs;
         }
         ++res.runs;
-        one_run(recorder, b, options, m, sigma, lambda, end, normal);
+        one_run(recorder, b, options, m, sigma, lambda, end, normal, call);
         if (recorder.best_value() < best) best = recorder.best_value(), best_x = recorder.best_x();
     }
     res.evaluations = recorder.evaluations() - eval0;
     res.failures = recorder.failures() - fail0;
+    res.generations = call.generations;
+    res.predictions = call.predictions;
     // The recorder's best, earlier phases on the same recorder included (a pipeline's best so far).
     set_run_best(res, best_x, best);
     return res;

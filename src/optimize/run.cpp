@@ -123,8 +123,11 @@ OptimizeSummary optimize(EvaluationRecorder& recorder, const OptimizeOptions& op
         run_pipeline_strategy(recorder, o, s);
     else
         run_ga_strategy(recorder, o, s);
-    for (const auto& h : s.ga.history)
-        if (h.surrogate) s.surrogate_predictions += h.surrogate->novel_candidates;
+    if (s.pipeline)
+        s.surrogate_predictions = s.pipeline->surrogate_predictions;  // the GA's and CMA-ES's
+    else
+        for (const auto& h : s.ga.history)
+            if (h.surrogate) s.surrogate_predictions += h.surrogate->novel_candidates;
     if (s.status == OptimizeStatus::completed && o.certify) {
         // The reported value must be reproducible from the reported design alone.
         const auto t1 = std::chrono::steady_clock::now();

@@ -205,7 +205,8 @@ GaResult run_surrogate_ga(EvaluationRecorder& recorder, const GaOptions& ga, con
     if (ga.on_generation) ga.on_generation(result.history.back());
 
     KrigingModel model(bounds, options.kriging);
-    for (std::size_t gen = 1; gen <= ga.n_iter; ++gen) {
+    const std::size_t generations = !options.gate || options.gate() ? ga.n_iter : 0;
+    for (std::size_t gen = 1; gen <= generations; ++gen) {
         SurrogateDiagnostics diag;
         // Length scales every refit_period generations.
         diag.hyperparameters_refit = (gen - 1) % options.refit_period == 0;

@@ -27,7 +27,12 @@ std::string minimal() {
     t = t.substr(t.find("[pair]"));
     t = t.substr(0, t.find("[relief]"));
     t = std::regex_replace(t, std::regex("material = \"steel\"\n"), "");
-    return t + "[fem]\nrefinement = 0.5\n[contact]\npositions = 24\n[optimizer]\nbudget = 60\n";
+    return t +
+           "[fem]\nrefinement = 0.5\n[contact]\npositions = 24\n[optimizer]\nbudget = 60\nsurrogate = \"off\"\n";  // pinned:
+                                                                                                                   // auto
+                                                                                                                   // rests
+                                                                                                                   // on
+                                                                                                                   // timing
 }
 
 std::string spelled_out() {
@@ -90,7 +95,7 @@ namespace {
 /// The shipped drawing pair with its relief (C_a = 8 um by magnitude alone), on a coarse mesh, short run.
 std::string with_relief() {
     return test::read_file(test::source_path("configs/drawing_23x47.toml")) +
-           "\n[fem]\nrefinement = 0.5\n[contact]\npositions = 24\n[optimizer]\nbudget = 80\n";
+           "\n[fem]\nrefinement = 0.5\n[contact]\npositions = 24\n[optimizer]\nbudget = 80\nsurrogate = \"off\"\n";
 }
 
 std::vector<std::vector<std::string>> csv_rows(const std::string& path) {

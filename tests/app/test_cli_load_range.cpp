@@ -110,3 +110,17 @@ TEST_CASE("optimize: a load range beyond the model's load limits exits 2 naming 
     CHECK_THAT(out, Contains("load_range.from = 1e-12 violates") && Contains("1e-8 m"));
     CHECK_FALSE(std::filesystem::exists(dir));
 }
+
+TEST_CASE("bench optimizes the case's own objective and says which (issue 19)", "[app][cli][bench][load-range]") {
+    test::TempDir tmp;
+    const std::string cfg = short_case(tmp, "[load_range]\nfrom = 0.5\nto = 1.0\nlevels = 2\nstatistic = \"max\"\n");
+    std::string out;
+    REQUIRE(test::run_gearopt(
+                "bench " + cfg + " --seeds 1 --budget 100 --methods random-search --out " + (tmp.path / "b").string(),
+                out, tmp) == 0);
+    // Two torques per design, the worst peak-to-peak: not the nominal peak-to-peak of one torque.
+    CHECK_THAT(out, Contains("objective load_range_max, one exact evaluation"));
+    CHECK_THAT(out, Contains("(2 STE evaluations per design"));
+    const auto j = nlohmann::json::parse(test::read_file((tmp.path / "b" / "bench.json").string()));
+    CHECK(j.dump().find("load_range_max") != std::string::npos);
+}

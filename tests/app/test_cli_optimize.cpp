@@ -19,7 +19,9 @@ std::string short_case_d(const test::TempDir& tmp, const std::string& extra_repl
     std::string t = test::read_file(test::source_path("configs/paper_case_d.toml"));
     t = std::regex_replace(t, std::regex("iterations = 100"), "iterations = 12");
     t = std::regex_replace(t, std::regex("max_evaluations = 298"), "max_evaluations = 40");
-    t = std::regex_replace(t, std::regex("\\[optimizer\\]"), "[optimizer]\nbudget = 300\nmax_seconds = 0");
+    // surrogate pinned: an automatic decision rests on the machine's timing; with it stated a run is reproducible.
+    t = std::regex_replace(t, std::regex("\\[optimizer\\]"),
+                           "[optimizer]\nbudget = 300\nmax_seconds = 0\nsurrogate = \"on\"");
     if (!extra_replace_from.empty()) t = std::regex_replace(t, std::regex(extra_replace_from), extra_replace_to);
     t += "\n[fem]\nrefinement = 0.5\n";
     return tmp.write("case_d.toml", t);

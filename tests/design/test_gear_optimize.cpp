@@ -20,6 +20,8 @@ TEST_CASE("optimize_gear: the certified optimum of one optimize run, with baseli
     o.optimize = s.optimize;
     o.optimize.strategy = opt::OptimizeStrategy::pipeline;
     o.optimize.pipeline.budget = 60;
+    // Pinned (an automatic surrogate decision rests on timing): the run whose best needs no resolution snap.
+    o.optimize.pipeline.surrogate = opt::SurrogateMode::off;
     o.optimize.seed = 2;
     o.optimize.threads = 1;
     o.torque_Nmm = c.config.pair.torque_Nmm;

@@ -132,7 +132,11 @@ TEST_CASE("the pipeline is deterministic for any thread count and respects the b
     o.seed = 7;
     EvaluationRecorder a(p), b(p);
     const PipelineResult r1 = run_pipeline(a, o);
+    // The automatic surrogate decision rests on measured wall times (surrogate_rule.hpp): the seed and the
+    // recorded decision reproduce the run, for any thread count.
     o.threads = 2;
+    REQUIRE(r1.surrogate_decisions.size() == 1);
+    o.surrogate = r1.surrogate_decisions.front().on ? SurrogateMode::on : SurrogateMode::off;
     const PipelineResult r2 = run_pipeline(b, o);
     CHECK(a.evaluations() <= 600);
     check_same_run(r1, r2, a, b);
@@ -259,6 +263,8 @@ TEST_CASE("the basin search is deterministic for any thread count and stays in t
     EvaluationRecorder a(p), b(p);
     const PipelineResult r1 = run_pipeline(a, o);
     o.threads = 2;
+    REQUIRE(r1.surrogate_decisions.size() == 1);  // reproduced with the recorded decision (surrogate_rule.hpp)
+    o.surrogate = r1.surrogate_decisions.front().on ? SurrogateMode::on : SurrogateMode::off;
     const PipelineResult r2 = run_pipeline(b, o);
     CHECK(r1.basins.starts > 0);
     CHECK(a.evaluations() <= 500);

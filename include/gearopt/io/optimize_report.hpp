@@ -33,8 +33,12 @@ std::string optimum_table(const ReliefDesign& d, const PairGeometry& g);
 std::string optimize_report(const design::GearOptimizeSummary& s, const design::GearOptimizeOptions& o,
                             const PairGeometry& g, double wall_s);
 
-/// history.csv: one row per GA generation (empty table without a GA).
-std::string optimize_history_csv(const opt::OptimizeSummary& r);
+/// history.csv: one row per step of the search (a GA or CMA-ES generation, a basin-search start, the polish),
+/// each with the exact evaluations, the best exact value, the Kriging predictions and the wall time so far;
+/// the GA's own columns on its rows; a last row "certification" with every exact evaluation of the run (the
+/// baseline, the case's relief and the certification of the optimum on top of the search) and the certified
+/// value.
+std::string optimize_history_csv(const design::GearOptimizeSummary& s);
 
 /// A phase of the run as the convergence plot shades it: exact evaluations (first, last] of the trace.
 struct OptimizePhase {

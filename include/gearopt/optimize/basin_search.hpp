@@ -27,6 +27,8 @@
 // evaluation is exact and counts; the result lists the basins found, best first.
 #pragma once
 
+#include <functional>
+
 #include <gearopt/optimize/minimax.hpp>
 #include <gearopt/optimize/polish.hpp>
 #include <gearopt/optimize/problem.hpp>
@@ -42,6 +44,7 @@ enum class StartKind { initial, alternative, random, perturbation, recombination
 
 struct BasinSearchOptions {
     std::size_t max_evaluations = 1000;   ///< exact evaluations of this call, >= 1
+    std::function<void()> on_start_done;  ///< if set: after each start's polish (the pipeline's history)
     double max_seconds = kInfSeconds;     ///< wall-time limit of this call [s], > 0
     std::size_t start_evaluations = 100;  ///< at most this many exact evaluations per start, >= 2 d + 4
     double coarse_radius = 1e-3;          ///< the polish of a start stops below this trust radius (scaled)

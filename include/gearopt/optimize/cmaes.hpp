@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <gearopt/optimize/problem.hpp>
@@ -35,6 +36,12 @@ struct CmaesOptions {
     std::size_t prescreen_factor = 1;         ///< > 1: draw this many x lambda offspring, evaluate the lambda
                                               ///< best by a Kriging model of the run's latest points; 1 = off
     std::size_t prescreen_points = 120;       ///< training points of that model (the latest exact ones)
+    /// If set (and prescreen_factor > 1): asked once per call, before its first pre-selected generation (after
+    /// the exact evaluations of the first generations, which pre-selection does not change); false: no
+    /// pre-selection in this call. The pipeline's measured rule (surrogate_rule.hpp).
+    std::function<bool()> prescreen_gate;
+    /// If set: after each generation's exact evaluations, with the Kriging predictions it made (0 without).
+    std::function<void(std::size_t predictions)> on_generation;
     std::uint64_t seed = 1;
     unsigned threads = 1;  ///< evaluation threads (0 = hardware); results do not depend on it
 
@@ -47,6 +54,8 @@ struct CmaesResult {
     double best_value = 0.0;     ///< +inf if none
     std::size_t evaluations = 0, failures = 0;
     std::size_t runs = 0;  ///< CMA-ES runs started (1 + restarts)
+    std::size_t generations = 0;
+    std::size_t predictions = 0;  ///< Kriging predictions of the pre-selection (drawn candidates ranked)
 };
 
 [[nodiscard]] CmaesResult run_cmaes(EvaluationRecorder& recorder, const CmaesOptions& options);

@@ -63,7 +63,7 @@ struct OptimizeSummary {
     std::size_t evaluations = 0, failures = 0;  ///< exact evaluations of the run (recorder)
     std::size_t global_evaluations = 0;         ///< GA (ga / surrogate) or the pipeline's GA + CMA-ES phases
     std::size_t polish_evaluations = 0;
-    std::size_t surrogate_predictions = 0;   ///< Kriging predictions of novel candidates (GA history)
+    std::size_t surrogate_predictions = 0;   ///< Kriging predictions (GA pool members; the pipeline's CMA-ES too)
     GaResult ga;                             ///< the GA's run (the pipeline's screening GA; empty history if none)
     std::optional<PipelineResult> pipeline;  ///< strategy pipeline
     std::vector<TraceEntry> trace;           ///< every exact evaluation in order

@@ -16,6 +16,8 @@
 // breeding order and its diagnostics show compared = 0.
 #pragma once
 
+#include <functional>
+
 #include <gearopt/optimize/binary_ga.hpp>
 #include <gearopt/optimize/kriging.hpp>
 
@@ -41,6 +43,10 @@ struct SurrogateGaOptions {
     std::size_t initial_design_size = 100;  ///< random strings evaluated exactly first, >= n_pop; the
                                             ///< best n_pop form the initial population
     KrigingOptions kriging;                 ///< training cap: kriging.max_points
+    /// If set: asked once, after the initial design's exact evaluations and before the first model; false:
+    /// the run ends there (its result is the initial design's best). The pipeline's measured rule
+    /// (surrogate_rule.hpp).
+    std::function<bool()> gate;
 
     /// ga.validate(dimension), then the rules that tie these settings to the GA's population; InputError
     /// "SurrogateGaOptions: KEY = VALUE violates RULE" (or GaOptions's own message).
