@@ -245,11 +245,12 @@ Command register_optimize(CLI::App& app) {
         ->required();
     sub->add_option(
         "--strategy", o->strategy,
-        "pipeline (the default): a short CMA-ES, then a multistart basin search (starts from the pair's Harris "
-        "long and short relief, random, recombined and alternative designs, each with a coarse polish), then the "
-        "minimax (peak-to-peak) or BOBYQA polish of the best; a Kriging-prescreened GA first for the other "
-        "objectives; it stops at [optimizer] budget or max_seconds, or when independent starts have confirmed the "
-        "best basin. ga: the paper's GA, every string evaluated exactly; surrogate: the GA with offspring "
+        "pipeline (the default): a short CMA-ES whose offspring Kriging pre-selects where the measured rule "
+        "says it pays ([optimizer] surrogate = auto, on or off; the decision is printed and in result.json), then "
+        "a multistart basin search (starts from the pair's Harris long and short relief, random, recombined and "
+        "alternative designs, each with a coarse polish), then the minimax (peak-to-peak) or BOBYQA polish of the "
+        "best; it stops at [optimizer] budget or max_seconds, or when independent starts have confirmed the best "
+        "basin. ga: the paper's GA, every string evaluated exactly; surrogate: the GA with offspring "
         "prescreened by Kriging, only the best evaluated exactly (default: [optimizer] strategy, else pipeline)");
     sub->add_flag("--polish", o->polish_on,
                   "run the local polish (pipeline: minimax or BOBYQA by objective; ga/surrogate: NLopt "

@@ -16,15 +16,15 @@ using namespace gearopt::opt;
 TEST_CASE("surrogate rule: on iff the model's work per generation is at most the break-even times the exact work",
           "[optimize][surrogate]") {
     // 20 exact evaluations of 10 ms = 200 ms per generation against a model of 5 ms: ratio 0.025.
-    const SurrogateDecision on = decide_surrogate("CMA-ES pre-selection", SurrogateMode::automatic, 0.010, 20,
-                                                  0.005, 1.0);
+    const SurrogateDecision on =
+        decide_surrogate("CMA-ES pre-selection", SurrogateMode::automatic, 0.010, 20, 0.005, 1.0);
     CHECK(on.on);
     CHECK(on.measured);
     CHECK(on.ratio == Approx(0.025));
     CHECK(on.why.find("<=") != std::string::npos);
     // Case D's figures: 20 evaluations of 0.3 ms = 6 ms against a model of 18 ms: ratio 3, off.
-    const SurrogateDecision off = decide_surrogate("CMA-ES pre-selection", SurrogateMode::automatic, 0.0003, 20,
-                                                   0.018, 1.0);
+    const SurrogateDecision off =
+        decide_surrogate("CMA-ES pre-selection", SurrogateMode::automatic, 0.0003, 20, 0.018, 1.0);
     CHECK_FALSE(off.on);
     CHECK(off.ratio == Approx(3.0));
     // The break-even itself is on; just above it, off.

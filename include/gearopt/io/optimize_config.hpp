@@ -20,8 +20,9 @@ namespace gearopt::io {
 /// The case's optimisation settings. `optimize` is the one opt::OptimizeOptions every front end starts
 /// from (gearopt optimize overrides strategy, polish, seed and threads from its command line; gearopt bench
 /// runs each method from it): one GaOptions for every GA, one SurrogateGaOptions for every prescreening.
-/// [optimizer] strategy: ga (the paper's GA), surrogate (the Kriging-prescreened GA) or pipeline (surrogate
-/// GA screening, CMA-ES multi-start and the structure-aware polish, opt::run_pipeline; the default).
+/// [optimizer] strategy: ga (the paper's GA), surrogate (the Kriging-prescreened GA) or pipeline (CMA-ES with
+/// Kriging pre-selection by the measured rule, the basin search and the structure-aware polish,
+/// opt::run_pipeline; the default).
 struct OptimizeSettings {
     /// [optimizer] polish = false also sets optimize.pipeline.polish to none; the pipeline's BOBYQA polish
     /// (optimize.pipeline.bobyqa) is [polish] (copied when read), its seed and threads the GA's.

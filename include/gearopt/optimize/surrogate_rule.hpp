@@ -37,16 +37,16 @@ struct SurrogateModelSize {
 
 /// One phase's decision and what it rests on (reported by the run).
 struct SurrogateDecision {
-    std::string phase;            ///< "surrogate GA" or "CMA-ES pre-selection"
+    std::string phase;  ///< "surrogate GA" or "CMA-ES pre-selection"
     SurrogateMode mode = SurrogateMode::automatic;
     bool on = false;
-    bool measured = false;        ///< automatic: the seconds below were measured
-    double exact_seconds = 0.0;   ///< one exact evaluation, the run's mean so far [s]
+    bool measured = false;       ///< automatic: the seconds below were measured
+    double exact_seconds = 0.0;  ///< one exact evaluation, the run's mean so far [s]
     std::size_t exact_per_generation = 0;
-    double model_seconds = 0.0;   ///< the model's work per generation [s]
-    double ratio = 0.0;           ///< model_seconds / (exact_per_generation x exact_seconds)
+    double model_seconds = 0.0;  ///< the model's work per generation [s]
+    double ratio = 0.0;          ///< model_seconds / (exact_per_generation x exact_seconds)
     double threshold = 0.0;
-    std::string why;              ///< one sentence with the figures
+    std::string why;  ///< one sentence with the figures
 };
 
 /// The rule: on iff mode is on, or mode is automatic and ratio <= threshold (seconds measured by the caller).
