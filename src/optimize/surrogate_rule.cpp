@@ -39,7 +39,9 @@ double measure_model_seconds(std::size_t dimension, const SurrogateModelSize& si
         }
         y[i] = 1.0 + v * v;  // positive, so a log-transformed model fits too
     }
-    KrigingModel model(b, size.kriging);
+    KrigingOptions k = size.kriging;
+    k.multistart = 0;  // the first fit only warms the model up: its random starts would cost time, not inform
+    KrigingModel model(b, k);
     const std::size_t period = std::max<std::size_t>(1, size.refit_period);
     double with_hyper = 0.0, plain = 0.0;
     auto t0 = std::chrono::steady_clock::now();

@@ -27,6 +27,12 @@ TEST_CASE("surrogate rule: on iff the model's work per generation is at most the
         decide_surrogate("CMA-ES pre-selection", SurrogateMode::automatic, 0.0003, 20, 0.018, 1.0);
     CHECK_FALSE(off.on);
     CHECK(off.ratio == Approx(3.0));
+    // The shipped break-even on the figures it was derived from (docs/optimizer.md): case D's 0.2 ms per evaluation
+    // against a 0.74 ms model generation is off, the robust case's 9.9 ms and the load range's 1.8 ms are on.
+    const double shipped = PipelineOptions{}.surrogate_break_even;
+    CHECK_FALSE(decide_surrogate("x", SurrogateMode::automatic, 0.000201, 20, 0.000741, shipped).on);
+    CHECK(decide_surrogate("x", SurrogateMode::automatic, 0.00994, 20, 0.000844, shipped).on);
+    CHECK(decide_surrogate("x", SurrogateMode::automatic, 0.0018, 20, 0.00075, shipped).on);
     // The break-even itself is on; just above it, off.
     CHECK(decide_surrogate("x", SurrogateMode::automatic, 0.001, 10, 0.010, 1.0).on);
     CHECK_FALSE(decide_surrogate("x", SurrogateMode::automatic, 0.001, 10, 0.0101, 1.0).on);

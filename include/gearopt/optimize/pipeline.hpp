@@ -41,7 +41,7 @@ struct PipelineOptions {
     /// The rule's break-even: pre-selection is on when the model's work per generation takes at most this
     /// many times the wall time of the generation's exact evaluations (docs/optimizer.md, "The surrogate:
     /// where it pays", measured with gearopt bench --extra-cost-ms), > 0.
-    double surrogate_break_even = 1.0;
+    double surrogate_break_even = 0.1;
     /// Share of a CMA-ES phase before the basin search, [0, 0.9], or -1 = automatic: cmaes_evaluations or 40 %
     /// of the budget, whichever is smaller (a good first basin quickly, which a short run then works around).
     double cmaes_fraction = -1.0;
