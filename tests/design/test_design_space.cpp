@@ -26,10 +26,14 @@ const PairGeometry& pair_d() {
 double length_mm(const PairGeometry& g, const std::vector<double>& f, std::size_t r) {
     const double xi = f[2 * r] * kRadPerDeg;
     switch (r) {
-        case 0: return g.pinion.rb * (g.roll1.tip - xi);
-        case 1: return g.pinion.rb * (xi - g.roll1.sap);
-        case 2: return g.gear.rb * (g.roll2.tip - xi);
-        default: return g.gear.rb * (xi - g.roll2.sap);
+        case 0:
+            return g.pinion.rb * (g.roll1.tip - xi);
+        case 1:
+            return g.pinion.rb * (xi - g.roll1.sap);
+        case 2:
+            return g.gear.rb * (g.roll2.tip - xi);
+        default:
+            return g.gear.rb * (xi - g.roll2.sap);
     }
 }
 
@@ -82,10 +86,10 @@ TEST_CASE("design space: every design obeys the least length, the largest slope 
 TEST_CASE("design space: ranges, fixed values and forbidden reliefs in drawing units", "[design][exact]") {
     const PairGeometry& g = pair_d();
     design::DesignSpaceSettings set;
-    set.reliefs[0].allowed = false;                                   // no pinion tip relief
-    set.reliefs[1].fixed_magnitude_um = 12.0;                         // pinion root magnitude fixed
-    set.reliefs[2].magnitude_um = std::array<double, 2>{2.0, 6.0};    // gear tip magnitude range
-    set.reliefs[3].length_mm = std::array<double, 2>{2.0, 3.0};       // gear root length range
+    set.reliefs[0].allowed = false;                                 // no pinion tip relief
+    set.reliefs[1].fixed_magnitude_um = 12.0;                       // pinion root magnitude fixed
+    set.reliefs[2].magnitude_um = std::array<double, 2>{2.0, 6.0};  // gear tip magnitude range
+    set.reliefs[3].length_mm = std::array<double, 2>{2.0, 3.0};     // gear root length range
     const design::DesignSpace s = design::DesignSpace::resolve(g, set, 40.0);
     CHECK(s.dimension() == 8 - 2 - 1);
     for (const auto& x : points(s, 300)) {
