@@ -45,8 +45,8 @@ std::string target_label(double target) { return seconds_label(100 * target) + "
 std::string best_known_how(const BenchSummary& s) {
     const BenchBestKnown& bk = s.best_known;
     if (bk.given)
-        return "given by --best-known (" + io::num(*bk.given, 10) + " um); found here: " + io::num(bk.found, 10) +
-               " um";
+        return "given (--best-known or the best-known file) (" + io::num(*bk.given, 10) +
+               " um); found here: " + io::num(bk.found, 10) + " um";
     return "best exact value over all " + std::to_string(s.methods.size() * s.seeds) + " runs (" +
            io::num(bk.over_runs, 10) + " um, " + bk.method + " seed " + std::to_string(bk.seed) +
            "), refined by an NLopt BOBYQA polish of " + std::to_string(bk.refined.evaluations) +
