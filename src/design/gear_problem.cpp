@@ -256,7 +256,6 @@ std::vector<std::vector<double>> GearReliefProblem::initial_designs() const {
     for (int a = 0; a < 6; ++a)
         for (int r = 0; r < 6; ++r)
             if (a != r) add(a, r, 1.0);
-    if (const char* e = std::getenv("BS_NINIT")) out.resize(std::min<std::size_t>(out.size(), std::atoi(e)));
     return out;
 }
 
