@@ -215,13 +215,13 @@ void print_pair(const PairBench& p) {
 /// bench.json, summary.csv, traces.csv and the plots of one pair, into `folder`.
 void write_pair(const std::filesystem::path& folder, const PairBench& p) {
     std::filesystem::create_directories(folder);
+    const bench::BenchTables tables = bench::bench_tables(p.summary);
     io::write_text(folder / "bench.json", bench::bench_json_text(p.summary, p.facts));
-    io::write_text(folder / "summary.csv", bench::bench_tables(p.summary).summary_csv);
+    io::write_text(folder / "summary.csv", tables.summary_csv);
     io::write_text(folder / "traces.csv", bench::bench_traces_csv(p.summary));
     bench::write_bench_plots(folder, p.summary);
-    io::write_html_report(
-        folder / "report.html",
-        bench::bench_html_report(p.summary, p.facts, bench::bench_tables(p.summary), folder, command_line()));
+    io::write_html_report(folder / "report.html",
+                          bench::bench_html_report(p.summary, p.facts, tables, folder, command_line()));
 }
 
 }  // namespace

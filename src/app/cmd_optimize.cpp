@@ -104,8 +104,7 @@ void print_pipeline_phases(const opt::OptimizeSummary& r) {
             std::fprintf(stderr, ", reached by %zu starts, %zu of them independent", b.basins.front().hits,
                          b.basins.front().independent_hits);
         std::fprintf(stderr, "); %s\n", b.stop_reason.c_str());
-        const std::size_t independent = b.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
-                                        b.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+        const std::size_t independent = b.independent_starts();
         std::fprintf(stderr, "pipeline: basins");
         for (std::size_t i = 0; i < std::min<std::size_t>(5, b.basins.size()); ++i)
             std::fprintf(stderr, "%s %.6f (%zu hits)", i ? "," : "", b.basins[i].value, b.basins[i].hits);

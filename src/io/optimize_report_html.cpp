@@ -119,8 +119,7 @@ HtmlSection search_section(const design::GearOptimizeSummary& s, const std::file
         b.rows.push_back({"basin search: starts", count(p.basins.starts)});
         b.rows.push_back({"basins found", count(p.basins.basins.size())});
         if (p.basin_evaluations > 0) b.rows.push_back({"basin search: best", decimals(p.basin_best, 6) + " µm"});
-        const std::size_t independent = p.basins.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
-                                        p.basins.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+        const std::size_t independent = p.basins.independent_starts();
         if (!p.basins.basins.empty())
             b.rows.push_back({"best basin reached by", count(p.basins.basins.front().hits) + " starts, " +
                                                            count(p.basins.basins.front().independent_hits) +

@@ -21,8 +21,7 @@ nlohmann::json basin_report_json(const opt::BasinSearchResult& b) {
     j["evaluations"] = static_cast<long long>(b.evaluations);
     j["stop_reason"] = b.stop_reason;
     j["converged"] = b.converged;
-    const std::size_t independent = b.starts_by_kind[static_cast<int>(opt::StartKind::initial)] +
-                                    b.starts_by_kind[static_cast<int>(opt::StartKind::random)];
+    const std::size_t independent = b.independent_starts();
     j["independent_starts"] = static_cast<long long>(independent);
     // What the run can exclude: a better basin drawing this share of the independent starts or more would have
     // been hit with 95 % probability.

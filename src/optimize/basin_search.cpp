@@ -137,10 +137,7 @@ private:
         return o_.confirm > 0 && !basins_.empty() && basins_[best_].independent_hits >= o_.confirm &&
                since_improvement_ >= o_.stall_starts && detectable_share(independent_starts()) <= o_.miss_share;
     }
-    std::size_t independent_starts() const {
-        return res_.starts_by_kind[static_cast<int>(StartKind::initial)] +
-               res_.starts_by_kind[static_cast<int>(StartKind::random)];
-    }
+    std::size_t independent_starts() const { return res_.independent_starts(); }
 
     /// The elite basins (indices), best first, each at least elite_separation (max norm, scaled, canonical)
     /// from the better ones: the best basins of different regions, not one basin's coarse end points.

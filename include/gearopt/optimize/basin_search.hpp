@@ -93,6 +93,12 @@ struct BasinSearchResult {
     std::size_t starts_by_kind[5] = {0, 0, 0, 0, 0};  ///< indexed by StartKind
     std::string stop_reason;
     bool converged = false;  ///< stopped by the confirmation rule, not by a limit
+    /// The starts derived from no basin (the initial designs and the random points): those the confidence
+    /// figure (detectable_share) counts.
+    [[nodiscard]] std::size_t independent_starts() const {
+        return starts_by_kind[static_cast<int>(StartKind::initial)] +
+               starts_by_kind[static_cast<int>(StartKind::random)];
+    }
 };
 
 /// The smallest share of the starts a basin can draw and still be missed by n independent starts with at
