@@ -302,26 +302,12 @@ void write_panel_plots(const std::filesystem::path& folder, const std::vector<Pa
                        std::size_t pairs) {
     const std::string what = "fraction of the pair x seed runs within " + seconds_label(100 * target) +
                              " % of the best-known (" + std::to_string(pairs) + " pairs)";
-    io::PlotSpec pe{"Panel data profile against exact evaluations",
-                    "exact evaluations",
-                    what,
-                    {},
-                    false,
-                    true,
-                    false,
-                    "set key outside right\nset yrange [0:1]",
-                    1100,
-                    600};
-    io::PlotSpec pt{"Panel data profile against wall time",
-                    "wall time [s]",
-                    what,
-                    {},
-                    false,
-                    true,
-                    false,
-                    "set key outside right\nset yrange [0:1]",
-                    1100,
-                    600};
+    auto spec = [&](const std::string& title, const std::string& x_label) {
+        return io::PlotSpec{title, x_label, what, {}, false, true, false, "set key outside right\nset yrange [0:1]",
+                            1100,  600};
+    };
+    io::PlotSpec pe = spec("Panel data profile against exact evaluations", "exact evaluations");
+    io::PlotSpec pt = spec("Panel data profile against wall time", "wall time [s]");
     for (const PanelProfile& p : profiles) {
         io::Series se{p.method, {}, {}, "lines"}, st{p.method, {}, {}, "lines"};
         for (std::size_t i = 0; i < p.evaluations.size(); ++i)
