@@ -56,7 +56,7 @@ std::vector<std::string> GearReliefProblem::free_parameter_names() const {
 }
 
 ReliefDesign GearReliefProblem::reported_design(std::span<const double> x) const {
-    const std::vector<double> f = space_.reported(space_.full(x));
+    const std::vector<double> f = full(x);
     ReliefDesign d;
     d.shape = shape_;
     d.pinion = {f[0] * kRadPerDeg, f[1], f[2] * kRadPerDeg, f[3]};
@@ -82,7 +82,7 @@ std::vector<std::size_t> GearReliefProblem::ga_string_order() const {
 }
 
 std::vector<double> GearReliefProblem::canonical(std::span<const double> x) const {
-    std::vector<double> f = space_.full(x);
+    std::vector<double> f = full(x);
     const opt::Bounds& b = space_.full_bounds();
     const double ends[4] = {model_->geometry().roll1.tip, model_->geometry().roll1.sap, model_->geometry().roll2.tip,
                             model_->geometry().roll2.sap};
@@ -143,7 +143,7 @@ struct PathEnd {
 
 std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::span<const double> xv) const {
     const opt::Bounds& fb = space_.full_bounds();
-    const ReliefParameters x = from_design_vector(space_.full(xv));
+    const ReliefParameters x = from_design_vector(full(xv));
     const ReliefParameters lo = from_design_vector(fb.lower), hi = from_design_vector(fb.upper);
     const PairGeometry& g = model_->geometry();
     const PathEnd recess{
@@ -270,7 +270,7 @@ ReliefDesign design_of(std::span<const double> x, ReliefShape shape) {
 }
 }  // namespace
 
-ReliefDesign GearReliefProblem::design(std::span<const double> x) const { return design_of(space_.full(x), shape_); }
+ReliefDesign GearReliefProblem::design(std::span<const double> x) const { return design_of(full(x), shape_); }
 
 std::vector<double> GearReliefProblem::parameters(const ReliefDesign& d) const {
     return space_.free(std::vector<double>{d.pinion.tip_start_roll * kDegPerRad, d.pinion.tip_mag_um,
@@ -293,7 +293,7 @@ double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
 }
 
 std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) const {
-    return evaluate_full(space_.full(x));
+    return evaluate_full(full(x));
 }
 
 std::optional<double> GearReliefProblem::evaluate_full(std::span<const double> full_design) const {

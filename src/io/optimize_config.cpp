@@ -83,6 +83,10 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     b.perturb_step = r.number_or(
         "perturb_step", b.perturb_step, [](double v) { return v > 0 && v <= 1; },
         "0 < perturb_step <= 1 (scaled units)");
+    b.perturb_step_min = std::min(b.perturb_step, b.perturb_step_min);
+    b.perturb_step_min = r.number_or(
+        "perturb_step_min", b.perturb_step_min, [&b](double v) { return v > 0 && v <= b.perturb_step; },
+        "0 < perturb_step_min <= perturb_step (scaled units)");
     b.perturb_coordinates = static_cast<std::size_t>(r.integer_or(
         "perturb_coordinates", static_cast<long long>(b.perturb_coordinates),
         [](long long v) { return v >= 1 && v <= 8; }, "1 <= perturb_coordinates <= 8"));
@@ -96,6 +100,12 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     b.stall_starts = static_cast<std::size_t>(r.integer_or(
         "stall_starts", static_cast<long long>(b.stall_starts), [](long long v) { return v >= 1 && v <= 100000; },
         "1 <= stall_starts <= 1e5"));
+    b.miss_share = r.number_or(
+        "miss_share", b.miss_share, [](double v) { return v > 0 && v <= 0.5; },
+        "0 < miss_share <= 0.5 (a share of the independent starts)");
+    b.elite_separation = r.number_or(
+        "elite_separation", b.elite_separation, [](double v) { return v >= 0 && v < 1; },
+        "0 <= elite_separation < 1 (scaled)");
     b.initial_designs = r.boolean_or("initial_designs", b.initial_designs);
     b.alternatives = r.boolean_or("alternatives", b.alternatives);
     // The optional CMA-ES phase.

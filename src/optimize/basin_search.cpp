@@ -46,8 +46,12 @@ void BasinSearchOptions::validate(std::size_t dimension) const {
             "random_share + recombination_share", random_share + recombination_share,
             "0 <= each share, sum <= 1 (the rest are perturbations)");
     require(perturb_step > 0.0 && perturb_step <= 1.0, w, "perturb_step", perturb_step, "0 < perturb_step <= 1");
+    require(perturb_step_min > 0.0 && perturb_step_min <= perturb_step, w, "perturb_step_min", perturb_step_min,
+            "0 < perturb_step_min <= perturb_step");
     require(perturb_coordinates >= 1, w, "perturb_coordinates", perturb_coordinates, "perturb_coordinates >= 1");
     require(elite >= 1, w, "elite", elite, "elite >= 1");
+    require(miss_share > 0.0 && miss_share < 1.0, w, "miss_share", miss_share, "0 < miss_share < 1");
+    require(elite_separation >= 0.0, w, "elite_separation", elite_separation, "elite_separation >= 0");
     require(basin_radius > 0.0 && basin_radius < 0.5, w, "basin_radius", basin_radius, "0 < basin_radius < 0.5");
     minimax.validate();
     bobyqa.validate();
@@ -240,10 +244,14 @@ private:
         std::vector<std::size_t> order(d_);
         std::iota(order.begin(), order.end(), std::size_t{0});
         for (std::size_t k = d_ - 1; k > 0; --k) std::swap(order[k], order[rng_.below(k + 1)]);  // Fisher-Yates
+        // The step of this start, log-uniform between the two (a hop near the basin or a jump beyond it).
+        const double step = o_.perturb_step_min < o_.perturb_step
+                                ? o_.perturb_step_min * std::pow(o_.perturb_step / o_.perturb_step_min, rng_.uniform())
+                                : o_.perturb_step;
         for (std::size_t j = 0; j < std::min(o_.perturb_coordinates, d_); ++j) {
             const std::size_t k = order[j];
             const double w = b_.upper[k] - b_.lower[k];
-            s.x[k] = std::clamp(s.x[k] + (2.0 * rng_.uniform() - 1.0) * o_.perturb_step * w, b_.lower[k], b_.upper[k]);
+            s.x[k] = std::clamp(s.x[k] + (2.0 * rng_.uniform() - 1.0) * step * w, b_.lower[k], b_.upper[k]);
         }
         return s;
     }

@@ -187,7 +187,13 @@ TEST_CASE("optimize against the drawing relief, manufacturing tables, geometry -
                     CHECK(std::stod(a[i][c]) == Approx(std::stod(b[i][c])).margin(1e-9));
             }
         }
-        CHECK(test::read_file((cases / "geo" / "modification_pinion.gp").string()).find("d_{Ca}") != std::string::npos);
+        // The K-chart marks the start diameter of each relief the optimum has (and of no other).
+        for (const char* gear : {"pinion", "gear"}) {
+            const std::string gp = test::read_file((cases / "geo" / (std::string("modification_") + gear + ".gp")).string());
+            INFO(gear);
+            CHECK((gp.find("d_{Ca}") != std::string::npos) == (r["relief"][gear]["tip_mag_um"].get<double>() > 0));
+            CHECK((gp.find("d_{Cf}") != std::string::npos) == (r["relief"][gear]["root_mag_um"].get<double>() > 0));
+        }
         // The case's own relief notes are gone with it.
         for (const auto& n : g["notes"]) CHECK(n.get<std::string>().rfind("relief.", 0) != 0);
     }

@@ -8,6 +8,7 @@
 #include "support/test_support.hpp"
 
 #include <gearopt/design/case_problem.hpp>
+#include <gearopt/design/design_space.hpp>
 #include <gearopt/design/gear_optimize.hpp>
 #include <gearopt/design/gear_problem.hpp>
 #include <gearopt/geometry/relief.hpp>
@@ -127,6 +128,33 @@ TEST_CASE("the default pipeline reaches the best-known design of paper case D in
     CHECK(r.evaluations <= 2500);
     CHECK(r.best_value <= 1.44532 * 1.01);
     CHECK(*problem.target().evaluate(r.best_x) == r.best_value);
+}
+
+TEST_CASE("the search evaluates the designs it reports: a magnitude below the resolution is no relief", "[design][exact]") {
+    // On the default design space (1 um resolution) a pinion tip relief of 0.6 um is the design without it,
+    // wherever its start: the optimizer cannot return a value whose design it then reports otherwise.
+    const io::Case c = test::paper_case();
+    const auto model = test::model_of(c, 0.5, 16);
+    const design::DesignSpace s =
+        design::DesignSpace::resolve(model->geometry(), design::DesignSpaceSettings{}, 40.0);
+    const design::GearReliefProblem p(model, ReliefShape::linear, design::GearObjective::peak_to_peak,
+                                      c.config.pair.torque_Nmm, s);
+    const opt::Bounds b = p.bounds();
+    std::vector<double> x(b.lower.size());
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = 0.5 * (b.lower[k] + b.upper[k]);
+    REQUIRE(p.free_parameter_names()[1] == "pinion.tip_mag_um");
+    x[1] = 0.6;
+    std::vector<double> none = x, other_start = x;
+    none[1] = 0.0;
+    other_start[0] = b.lower[0] + 0.9 * (b.upper[0] - b.lower[0]);
+    CHECK(p.design(x).pinion.tip_mag_um == 0.0);
+    CHECK(p.reported_design(x).pinion.tip_start_roll == p.design(none).pinion.tip_start_roll);
+    CHECK(*p.evaluate(x) == *p.evaluate(none));
+    CHECK(*p.evaluate(other_start) == *p.evaluate(none));
+    CHECK(p.canonical(x) == p.canonical(none));
+    x[1] = 1.4;  // above the resolution: a relief, which changes the STE
+    CHECK(p.design(x).pinion.tip_mag_um == 1.4);
+    CHECK(*p.evaluate(x) != *p.evaluate(none));
 }
 
 }  // namespace gearopt
