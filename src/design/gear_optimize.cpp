@@ -80,10 +80,25 @@ void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGe
     if (r.status != opt::OptimizeStatus::completed) throw NumericalError(r.message);
     // The reported design: the search's best with the magnitudes below the resolution set to 0. When that
     // changes it, the reported figures are its own exact evaluation (and say so); else they must be the run's.
-    s.design = t.nominal->reported_design(r.best_x);
-    const ReliefDesign searched = t.nominal->design(r.best_x);
-    s.resolution_applied = !same_design(s.design, searched);
+    // When the search's best has magnitudes below the resolution, the reported design is the best of its
+    // manufacturable neighbours (each such magnitude 0 or the resolution), each evaluated exactly and counted:
+    // setting them all to 0 alone lost 15 % on a pair (0.4255 -> 0.4905 um).
     s.search_best_value = r.best_value;
+    s.resolution_applied = !same_design(t.nominal->reported_design(r.best_x), t.nominal->design(r.best_x));
+    std::vector<double> chosen = r.best_x;
+    const std::vector<std::vector<double>> choices = t.nominal->resolution_choices(r.best_x);
+    if (choices.size() > 1) {  // else at most the start of a relief of no magnitude moves: the same design
+        double best = kInf;
+        for (const std::vector<double>& y : choices) {
+            const std::optional<double> v = t.target().evaluate(y);
+            ++s.resolution_evaluations;
+            if (v && *v < best) best = *v, chosen = y;
+        }
+        if (!std::isfinite(best))
+            throw NumericalError("none of the optimum's designs without its reliefs below the resolution could be "
+                                 "evaluated");
+    }
+    s.design = t.nominal->reported_design(chosen);
     const std::vector<double> x = s.resolution_applied ? t.nominal->parameters(s.design) : r.best_x;
     validate_relief(s.design, geometry, "optimum");
     s.eval = model.evaluate(s.design, torque);
@@ -150,7 +165,8 @@ GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel
     // statistic) and the certification come on top and are counted as such.
     const std::size_t per_design = t.ste_per_design();
     s.search_evaluations = s.run.evaluations;
-    s.bookkeeping_evaluations = 2 + (options.reference ? 1 : 0) + (per_design > 1 ? 1 : 0);
+    s.bookkeeping_evaluations =
+        2 + (options.reference ? 1 : 0) + (per_design > 1 ? 1 : 0) + s.resolution_evaluations;
     s.exact_evaluations = s.search_evaluations + s.bookkeeping_evaluations;
     // Counted, not computed: the robust and load-range certifications re-evaluate their samples or levels too.
     s.ste_evaluations = model->evaluations() - ste_evaluations_before;

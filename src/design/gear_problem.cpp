@@ -56,7 +56,7 @@ std::vector<std::string> GearReliefProblem::free_parameter_names() const {
 }
 
 ReliefDesign GearReliefProblem::reported_design(std::span<const double> x) const {
-    const std::vector<double> f = full(x);
+    const std::vector<double> f = space_.reported(space_.full(x));
     ReliefDesign d;
     d.shape = shape_;
     d.pinion = {f[0] * kRadPerDeg, f[1], f[2] * kRadPerDeg, f[3]};
@@ -81,8 +81,25 @@ std::vector<std::size_t> GearReliefProblem::ga_string_order() const {
     return order;
 }
 
+std::vector<std::vector<double>> GearReliefProblem::resolution_choices(std::span<const double> x) const {
+    const double res = space_.limited() ? space_.resolution_um() : 0.0;
+    const opt::Bounds b = space_.bounds();
+    const std::vector<std::size_t>& f = space_.free_indices();
+    std::vector<std::size_t> small;  // free coordinates of the magnitudes strictly between 0 and the resolution
+    for (std::size_t j = 0; j < f.size(); ++j)
+        if (f[j] % 2 == 1 && x[j] > 0.0 && x[j] < res) small.push_back(j);
+    std::vector<std::vector<double>> out;
+    for (std::size_t mask = 0; mask < (std::size_t{1} << small.size()); ++mask) {
+        std::vector<double> y(x.begin(), x.end());
+        for (std::size_t i = 0; i < small.size(); ++i)
+            y[small[i]] = (mask >> i) & 1 ? std::min(res, b.upper[small[i]]) : 0.0;
+        out.push_back(std::move(y));
+    }
+    return out;
+}
+
 std::vector<double> GearReliefProblem::canonical(std::span<const double> x) const {
-    std::vector<double> f = full(x);
+    std::vector<double> f = space_.full(x);
     const opt::Bounds& b = space_.full_bounds();
     const double ends[4] = {model_->geometry().roll1.tip, model_->geometry().roll1.sap, model_->geometry().roll2.tip,
                             model_->geometry().roll2.sap};
@@ -143,7 +160,7 @@ struct PathEnd {
 
 std::vector<std::vector<double>> GearReliefProblem::alternative_designs(std::span<const double> xv) const {
     const opt::Bounds& fb = space_.full_bounds();
-    const ReliefParameters x = from_design_vector(full(xv));
+    const ReliefParameters x = from_design_vector(space_.full(xv));
     const ReliefParameters lo = from_design_vector(fb.lower), hi = from_design_vector(fb.upper);
     const PairGeometry& g = model_->geometry();
     const PathEnd recess{
@@ -270,7 +287,7 @@ ReliefDesign design_of(std::span<const double> x, ReliefShape shape) {
 }
 }  // namespace
 
-ReliefDesign GearReliefProblem::design(std::span<const double> x) const { return design_of(full(x), shape_); }
+ReliefDesign GearReliefProblem::design(std::span<const double> x) const { return design_of(space_.full(x), shape_); }
 
 std::vector<double> GearReliefProblem::parameters(const ReliefDesign& d) const {
     return space_.free(std::vector<double>{d.pinion.tip_start_roll * kDegPerRad, d.pinion.tip_mag_um,
@@ -293,7 +310,7 @@ double GearReliefProblem::objective_of(const contact::SteEvaluation& e) const {
 }
 
 std::optional<double> GearReliefProblem::evaluate(std::span<const double> x) const {
-    return evaluate_full(full(x));
+    return evaluate_full(space_.full(x));
 }
 
 std::optional<double> GearReliefProblem::evaluate_full(std::span<const double> full_design) const {

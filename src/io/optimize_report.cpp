@@ -66,7 +66,15 @@ std::string optimize_report(const design::GearOptimizeSummary& s, const design::
     t += b;
     if (pipeline) t += " (budget " + std::to_string(o.optimize.pipeline.budget) + ")";
     t += " + " + std::to_string(s.bookkeeping_evaluations) +
-         " (the baseline, the case's relief when given, and the certification of the optimum)\n";
+         " (the baseline, the case's relief when given, and the certification of the optimum";
+    if (s.resolution_evaluations > 0) {
+        std::snprintf(b, sizeof b,
+                      "; %zu of them the optimum's designs with each relief below the resolution made 0 or the "
+                      "resolution, the best kept: %.6f um searched, %.6f um reported",
+                      s.resolution_evaluations, s.search_best_value, s.objective_value);
+        t += b;
+    }
+    t += ")\n";
     return t;
 }
 

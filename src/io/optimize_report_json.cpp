@@ -85,6 +85,8 @@ nlohmann::json optimize_result_json(const design::GearOptimizeSummary& s, const 
     j["exact_evaluations"] = static_cast<long long>(s.exact_evaluations);
     j["search_evaluations"] = static_cast<long long>(s.search_evaluations);
     j["bookkeeping_evaluations"] = static_cast<long long>(s.bookkeeping_evaluations);
+    j["resolution_evaluations"] = static_cast<long long>(s.resolution_evaluations);
+    j["search_best_um"] = s.search_best_value;
     j["failed_evaluations"] = static_cast<long long>(r.failures);
     j["surrogate_predictions"] = static_cast<long long>(r.surrogate_predictions);
     j["wall_time_s"] = f.wall_s;

@@ -130,9 +130,9 @@ TEST_CASE("the default pipeline reaches the best-known design of paper case D in
     CHECK(*problem.target().evaluate(r.best_x) == r.best_value);
 }
 
-TEST_CASE("the search evaluates the designs it reports: a magnitude below the resolution is no relief", "[design][exact]") {
-    // On the default design space (1 um resolution) a pinion tip relief of 0.6 um is the design without it,
-    // wherever its start: the optimizer cannot return a value whose design it then reports otherwise.
+TEST_CASE("the manufacturable neighbours of a design with a magnitude below the resolution", "[design][exact]") {
+    // On the default design space (1 um resolution) a pinion tip relief of 0.6 um is not made: the optimum
+    // reported is the better of the design without it and the design with 1 um (its start kept).
     const io::Case c = test::paper_case();
     const auto model = test::model_of(c, 0.5, 16);
     const design::DesignSpace s =
@@ -143,18 +143,24 @@ TEST_CASE("the search evaluates the designs it reports: a magnitude below the re
     std::vector<double> x(b.lower.size());
     for (std::size_t k = 0; k < x.size(); ++k) x[k] = 0.5 * (b.lower[k] + b.upper[k]);
     REQUIRE(p.free_parameter_names()[1] == "pinion.tip_mag_um");
+    REQUIRE(p.free_parameter_names()[7] == "gear.root_mag_um");
+    CHECK(p.resolution_choices(x) == std::vector<std::vector<double>>{x});  // nothing below the resolution
     x[1] = 0.6;
-    std::vector<double> none = x, other_start = x;
-    none[1] = 0.0;
-    other_start[0] = b.lower[0] + 0.9 * (b.upper[0] - b.lower[0]);
-    CHECK(p.design(x).pinion.tip_mag_um == 0.0);
-    CHECK(p.reported_design(x).pinion.tip_start_roll == p.design(none).pinion.tip_start_roll);
-    CHECK(*p.evaluate(x) == *p.evaluate(none));
-    CHECK(*p.evaluate(other_start) == *p.evaluate(none));
-    CHECK(p.canonical(x) == p.canonical(none));
-    x[1] = 1.4;  // above the resolution: a relief, which changes the STE
-    CHECK(p.design(x).pinion.tip_mag_um == 1.4);
-    CHECK(*p.evaluate(x) != *p.evaluate(none));
+    auto choices = p.resolution_choices(x);
+    REQUIRE(choices.size() == 2);
+    CHECK(choices[0][1] == 0.0);
+    CHECK(choices[1][1] == 1.0);
+    for (const auto& y : choices)
+        for (std::size_t k = 0; k < x.size(); ++k)
+            if (k != 1) CHECK(y[k] == x[k]);
+    CHECK(p.reported_design(choices[0]).pinion.tip_mag_um == 0.0);
+    CHECK(p.reported_design(choices[1]).pinion.tip_mag_um == 1.0);
+    CHECK(p.reported_design(x).pinion.tip_mag_um == 0.0);  // reported as it is: no relief
+    x[7] = 0.2;  // two such magnitudes: four neighbours, the one without both first
+    choices = p.resolution_choices(x);
+    REQUIRE(choices.size() == 4);
+    CHECK((choices[0][1] == 0.0 && choices[0][7] == 0.0));
+    CHECK((choices[3][1] == 1.0 && choices[3][7] == 1.0));
 }
 
 }  // namespace gearopt

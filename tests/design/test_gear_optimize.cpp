@@ -110,10 +110,14 @@ TEST_CASE("optimize_gear: the case's relief is the reference, on the case's obje
             model, drawing.shape, design::GearObjective::peak_to_peak, o.torque_Nmm, o.max_magnitude_um);
         const design::RobustReliefProblem robust(nominal, rs);
         CHECK(rb.reference_objective_value == *robust.evaluate(nominal->parameters(drawing)));
-        CHECK(rb.exact_evaluations == rb.run.evaluations + 4);  // + the reference's robust statistic
-        // Counted by the model: 4 per design of the run; the baseline, the reference's curve and its 4 samples;
-        // the certification's curve and its 4 samples.
-        CHECK(rb.ste_evaluations == rb.run.evaluations * 4 + 1 + (1 + 4) + (1 + 4));
+        // + the reference's robust statistic, + the optimum's neighbours without its reliefs below the
+        // resolution when it has such reliefs (here it has: the count must show them).
+        CHECK(rb.resolution_evaluations > 0);
+        CHECK(rb.exact_evaluations == rb.run.evaluations + 4 + rb.resolution_evaluations);
+        // Counted by the model: 4 per design of the run and of the neighbours; the baseline, the reference's curve
+        // and its 4 samples; the certification's curve and its 4 samples.
+        CHECK(rb.ste_evaluations ==
+              (rb.run.evaluations + rb.resolution_evaluations) * 4 + 1 + (1 + 4) + (1 + 4));
     }
     SECTION("a reference beyond the search box is flagged") {
         o.max_magnitude_um = 15.0;

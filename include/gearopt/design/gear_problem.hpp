@@ -66,15 +66,17 @@ public:
     std::vector<double> canonical(std::span<const double> x) const override;
 
     /// The relief design of parameter vector `x` (the free parameters, problem units), the design space's
-    /// limits and resolution applied (full(x)).
+    /// limits applied.
     ReliefDesign design(std::span<const double> x) const;
-    /// The design reported for `x`: design(x), which has every magnitude below the design space's resolution
-    /// set to 0 (no relief; its start at its end).
+    /// The design reported for `x`: design(x) with every magnitude below the design space's resolution set
+    /// to 0 (no relief; its start at its end).
     ReliefDesign reported_design(std::span<const double> x) const;
-    /// The complete design vector of `x` (8 values, design-vector order), the limits applied and every
-    /// magnitude below the resolution set to 0 (no relief, its start at its end): the design that is evaluated,
-    /// so the search optimizes the designs it can report.
-    std::vector<double> full(std::span<const double> x) const { return space_.reported(space_.full(x)); }
+    /// The designs a grinder can make nearest to `x`: each free magnitude above 0 and below the design space's
+    /// resolution set either to 0 (no relief) or to the resolution (its start kept), all 2^k combinations of
+    /// the k such magnitudes (the all-zero one first); {x} when there are none.
+    std::vector<std::vector<double>> resolution_choices(std::span<const double> x) const;
+    /// The complete design vector of `x` (8 values, design-vector order), the limits applied.
+    std::vector<double> full(std::span<const double> x) const { return space_.full(x); }
     /// Parameter vector (free parameters) of `d`.
     std::vector<double> parameters(const ReliefDesign& d) const;
     /// The objective of a complete design vector (8 values) as it is, without the design space's limits:
