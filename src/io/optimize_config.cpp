@@ -106,6 +106,9 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     b.elite_separation = r.number_or(
         "elite_separation", b.elite_separation, [](double v) { return v >= 0 && v < 1; },
         "0 <= elite_separation < 1 (scaled)");
+    b.restarts = static_cast<std::size_t>(r.integer_or(
+        "restarts", static_cast<long long>(b.restarts), [](long long v) { return v >= 0 && v <= 100; },
+        "0 <= restarts <= 100"));
     b.initial_designs = r.boolean_or("initial_designs", b.initial_designs);
     b.alternatives = r.boolean_or("alternatives", b.alternatives);
     // The optional CMA-ES phase.

@@ -50,6 +50,7 @@ void BasinSearchOptions::validate(std::size_t dimension) const {
             "0 < perturb_step_min <= perturb_step");
     require(perturb_coordinates >= 1, w, "perturb_coordinates", perturb_coordinates, "perturb_coordinates >= 1");
     require(elite >= 1, w, "elite", elite, "elite >= 1");
+    require(restarts <= 100, w, "restarts", restarts, "restarts <= 100");
     require(miss_share > 0.0 && miss_share < 1.0, w, "miss_share", miss_share, "0 < miss_share < 1");
     require(elite_separation >= 0.0, w, "elite_separation", elite_separation, "elite_separation >= 0");
     require(basin_radius > 0.0 && basin_radius < 0.5, w, "basin_radius", basin_radius, "0 < basin_radius < 0.5");
@@ -101,26 +102,52 @@ public:
                 break;
             }
             if (converged()) {
+                if (searches_ <= o_.restarts) {  // a fresh search, blind to this one's basins
+                    restart();
+                    continue;
+                }
                 res_.converged = true;
                 char share[40];
                 std::snprintf(share, sizeof share, "%.3g %%", 100 * detectable_share(independent_starts()));
-                res_.stop_reason = "converged: the best basin reached from " +
-                                   std::to_string(basins_[best_].independent_hits) + " of " +
-                                   std::to_string(independent_starts()) +
-                                   " independent starts, no better value in the last " +
-                                   std::to_string(since_improvement_) + " starts (a better basin drawing " + share +
-                                   " of the starts would have been found with 95 % probability)";
+                res_.stop_reason = "converged";
+                if (searches_ > 1) res_.stop_reason += " (" + std::to_string(searches_) + " independent searches)";
+                res_.stop_reason += ": the best basin reached from " + std::to_string(basins_[best_].independent_hits) +
+                                    " of " + std::to_string(independent_starts()) +
+                                    " independent starts, no better value in the last " +
+                                    std::to_string(since_improvement_) + " starts (a better basin drawing " + share +
+                                    " of the starts would have been found with 95 % probability)";
                 break;
             }
             run_start(next_start());
             if (o_.on_start_done) o_.on_start_done();
         }
         res_.evaluations = rec_.evaluations() - e0;
+        res_.searches = searches_;
+        // The basins of the earlier searches join this one's list (the same basin found by two searches is one,
+        // with both searches' hits).
+        for (std::size_t a = 0; a < archive_.size(); ++a) {
+            std::size_t hit = basins_.size();
+            for (std::size_t i = 0; i < basins_.size() && hit == basins_.size(); ++i)
+                if (scaled_distance(archive_canonical_[a], canonical_[i]) <= o_.basin_radius ||
+                    std::abs(archive_[a].value - basins_[i].value) <= o_.improvement * basins_[i].value)
+                    hit = i;
+            if (hit == basins_.size()) {
+                basins_.push_back(archive_[a]);
+                canonical_.push_back(archive_canonical_[a]);
+                continue;
+            }
+            Basin& b = basins_[hit];
+            b.hits += archive_[a].hits;
+            b.independent_hits += archive_[a].independent_hits;
+            b.found_at = std::min(b.found_at, archive_[a].found_at);
+            if (archive_[a].value < b.value) b.value = archive_[a].value, b.x = archive_[a].x;
+        }
         std::vector<std::size_t> order(basins_.size());
         std::iota(order.begin(), order.end(), std::size_t{0});
         std::stable_sort(order.begin(), order.end(),
                          [&](std::size_t a, std::size_t c) { return basins_[a].value < basins_[c].value; });
-        for (std::size_t i : order) res_.basins.push_back(basins_[i]);
+        for (std::size_t i : order)
+            if (res_.basins.size() < kMaxBasins) res_.basins.push_back(basins_[i]);
         return res_;
     }
 
@@ -141,7 +168,24 @@ private:
         return o_.confirm > 0 && !basins_.empty() && basins_[best_].independent_hits >= o_.confirm &&
                since_improvement_ >= o_.stall_starts && detectable_share(independent_starts()) <= o_.miss_share;
     }
-    std::size_t independent_starts() const { return res_.independent_starts(); }
+    /// Of this search (since the last restart).
+    std::size_t independent_starts() const { return res_.independent_starts() - independent0_; }
+
+    /// Starts a fresh search: its basins, elite and convergence counts from nothing (the earlier searches'
+    /// basins are kept aside for the result), its starts random at first, so it can find a basin the earlier
+    /// searches' elites never led to. The initial designs are not repeated (their polishes would end where
+    /// they did).
+    void restart() {
+        for (std::size_t i = 0; i < basins_.size(); ++i) {
+            archive_.push_back(std::move(basins_[i]));
+            archive_canonical_.push_back(std::move(canonical_[i]));
+        }
+        basins_.clear(), canonical_.clear(), alternatives_made_.clear(), alternatives_.clear();
+        queue_.clear(), later_.clear();
+        best_ = 0, since_improvement_ = 0;
+        independent0_ = res_.independent_starts();
+        ++searches_;
+    }
 
     /// The elite basins (indices), best first, each at least elite_separation (max norm, scaled, canonical)
     /// from the better ones: the best basins of different regions, not one basin's coarse end points.
@@ -368,6 +412,9 @@ private:
     std::vector<bool> alternatives_made_;                         ///< per basin: its alternative designs were listed
     std::vector<std::vector<std::vector<double>>> alternatives_;  ///< per basin: those not tried yet
     std::size_t best_ = 0, since_improvement_ = 0;
+    std::size_t searches_ = 1, independent0_ = 0;  ///< searches begun; independent starts before this one
+    std::vector<Basin> archive_;                   ///< the basins of the earlier searches
+    std::vector<std::vector<double>> archive_canonical_;
     BasinSearchResult res_;
 };
 

@@ -253,6 +253,35 @@ TEST_CASE("the basin report: basins by value, hits that add up, the best basin c
     if (b.converged) CHECK(b.basins[0].independent_hits >= o.basins.confirm);
 }
 
+TEST_CASE("restarts: a converged search begins again blind to its basins, and the report joins both", "[known-optimum]") {
+    const TwoWellsMinimax p;
+    PipelineOptions o;
+    o.max_seconds = 0.0;
+    o.seed = 3;
+    const PipelineResult one = run_pipeline(p, o);
+    REQUIRE(one.basins.converged);  // with evaluations left: so a restart has room
+    REQUIRE(one.basins.searches == 1);
+    o.basins.restarts = 1;
+    const PipelineResult two = run_pipeline(p, o);
+    const BasinSearchResult& b = two.basins;
+    INFO(b.stop_reason);
+    CHECK(b.searches == 2);
+    CHECK(b.starts > one.basins.starts);  // the second search's starts come on top
+    CHECK(two.evaluations <= o.budget);
+    if (b.converged) CHECK(b.stop_reason.find("(2 independent searches)") != std::string::npos);
+    CHECK(two.best_value <= one.best_value);
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < b.basins.size(); ++i) {
+        hits += b.basins[i].hits;
+        CHECK(b.basins[i].independent_hits <= b.basins[i].hits);
+        if (i > 0) CHECK(b.basins[i - 1].value <= b.basins[i].value);
+    }
+    CHECK(hits <= b.starts);
+    std::size_t by_kind = 0;
+    for (std::size_t k : b.starts_by_kind) by_kind += k;
+    CHECK(by_kind == b.starts);
+}
+
 TEST_CASE("the basin search is deterministic for any thread count and stays in the budget and the time",
           "[determinism]") {
     const RastriginCurve p(4);

@@ -71,6 +71,11 @@ struct BasinSearchOptions {
     /// ... and enough independent starts that a better basin drawing this share of them would have been hit
     /// with 95 % probability (0.02: 149 independent starts).
     double miss_share = 0.02;
+    /// When a search converges with evaluations and time left, this many fresh searches follow, each blind to
+    /// the basins of the earlier ones (its own elite, random starts first); the run ends when the last converges
+    /// or at a limit, and reports the basins of all. A strong attracting basin that holds one search's elite
+    /// holds the next only by chance. 0: stop at the first convergence.
+    std::size_t restarts = 0;
     std::uint64_t seed = 1;
     unsigned threads = 1;  ///< threads of the polish's forward differences (results independent of it)
 
@@ -91,6 +96,7 @@ struct Basin {
 struct BasinSearchResult {
     std::vector<Basin> basins;  ///< best first (at most 200 kept)
     std::size_t starts = 0, evaluations = 0;
+    std::size_t searches = 1;  ///< independent searches run (1 + the restarts begun)
     std::size_t starts_by_kind[5] = {0, 0, 0, 0, 0};  ///< indexed by StartKind
     std::string stop_reason;
     bool converged = false;  ///< stopped by the confirmation rule, not by a limit
