@@ -75,7 +75,7 @@ struct BasinSearchOptions {
     /// the basins of the earlier ones (its own elite, random starts first); the run ends when the last converges
     /// or at a limit, and reports the basins of all. A strong attracting basin that holds one search's elite
     /// holds the next only by chance. 0: stop at the first convergence.
-    std::size_t restarts = 0;
+    std::size_t restarts = 1;
     std::uint64_t seed = 1;
     unsigned threads = 1;  ///< threads of the polish's forward differences (results independent of it)
 
