@@ -95,8 +95,9 @@ void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGe
             if (v && *v < best) best = *v, chosen = y;
         }
         if (!std::isfinite(best))
-            throw NumericalError("none of the optimum's designs without its reliefs below the resolution could be "
-                                 "evaluated");
+            throw NumericalError(
+                "none of the optimum's designs without its reliefs below the resolution could be "
+                "evaluated");
     }
     s.design = t.nominal->reported_design(chosen);
     const std::vector<double> x = s.resolution_applied ? t.nominal->parameters(s.design) : r.best_x;
@@ -165,8 +166,7 @@ GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel
     // statistic) and the certification come on top and are counted as such.
     const std::size_t per_design = t.ste_per_design();
     s.search_evaluations = s.run.evaluations;
-    s.bookkeeping_evaluations =
-        2 + (options.reference ? 1 : 0) + (per_design > 1 ? 1 : 0) + s.resolution_evaluations;
+    s.bookkeeping_evaluations = 2 + (options.reference ? 1 : 0) + (per_design > 1 ? 1 : 0) + s.resolution_evaluations;
     s.exact_evaluations = s.search_evaluations + s.bookkeeping_evaluations;
     // Counted, not computed: the robust and load-range certifications re-evaluate their samples or levels too.
     s.ste_evaluations = model->evaluations() - ste_evaluations_before;

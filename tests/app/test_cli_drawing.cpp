@@ -189,7 +189,8 @@ TEST_CASE("optimize against the drawing relief, manufacturing tables, geometry -
         }
         // The K-chart marks the start diameter of each relief the optimum has (and of no other).
         for (const char* gear : {"pinion", "gear"}) {
-            const std::string gp = test::read_file((cases / "geo" / (std::string("modification_") + gear + ".gp")).string());
+            const std::string gp =
+                test::read_file((cases / "geo" / (std::string("modification_") + gear + ".gp")).string());
             INFO(gear);
             CHECK((gp.find("d_{Ca}") != std::string::npos) == (r["relief"][gear]["tip_mag_um"].get<double>() > 0));
             CHECK((gp.find("d_{Cf}") != std::string::npos) == (r["relief"][gear]["root_mag_um"].get<double>() > 0));

@@ -135,8 +135,7 @@ TEST_CASE("the manufacturable neighbours of a design with a magnitude below the 
     // reported is the better of the design without it and the design with 1 um (its start kept).
     const io::Case c = test::paper_case();
     const auto model = test::model_of(c, 0.5, 16);
-    const design::DesignSpace s =
-        design::DesignSpace::resolve(model->geometry(), design::DesignSpaceSettings{}, 40.0);
+    const design::DesignSpace s = design::DesignSpace::resolve(model->geometry(), design::DesignSpaceSettings{}, 40.0);
     const design::GearReliefProblem p(model, ReliefShape::linear, design::GearObjective::peak_to_peak,
                                       c.config.pair.torque_Nmm, s);
     const opt::Bounds b = p.bounds();

@@ -116,8 +116,7 @@ TEST_CASE("optimize_gear: the case's relief is the reference, on the case's obje
         CHECK(rb.exact_evaluations == rb.run.evaluations + 4 + rb.resolution_evaluations);
         // Counted by the model: 4 per design of the run and of the neighbours; the baseline, the reference's curve
         // and its 4 samples; the certification's curve and its 4 samples.
-        CHECK(rb.ste_evaluations ==
-              (rb.run.evaluations + rb.resolution_evaluations) * 4 + 1 + (1 + 4) + (1 + 4));
+        CHECK(rb.ste_evaluations == (rb.run.evaluations + rb.resolution_evaluations) * 4 + 1 + (1 + 4) + (1 + 4));
     }
     SECTION("a reference beyond the search box is flagged") {
         o.max_magnitude_um = 15.0;

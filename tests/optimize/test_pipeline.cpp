@@ -253,7 +253,8 @@ TEST_CASE("the basin report: basins by value, hits that add up, the best basin c
     if (b.converged) CHECK(b.basins[0].independent_hits >= o.basins.confirm);
 }
 
-TEST_CASE("restarts: a converged search begins again blind to its basins, and the report joins both", "[known-optimum]") {
+TEST_CASE("restarts: a converged search begins again blind to its basins, and the report joins both",
+          "[known-optimum]") {
     const TwoWellsMinimax p;
     PipelineOptions o;
     o.max_seconds = 0.0;

@@ -51,16 +51,16 @@ struct GearOptimizeOptions {
 };
 
 struct GearOptimizeSummary {
-    opt::OptimizeSummary run;         ///< the optimiser's summary (trace, GA history, pipeline phases)
-    std::string objective_name;       ///< peak_to_peak, harmonics, robust_mean_plus_k_std, load_range_max, ...
-    std::uint64_t seed = 0;           ///< the seed the run used
-    ReliefDesign design;              ///< the certified optimum (magnitudes below the resolution reported as 0)
+    opt::OptimizeSummary run;    ///< the optimiser's summary (trace, GA history, pipeline phases)
+    std::string objective_name;  ///< peak_to_peak, harmonics, robust_mean_plus_k_std, load_range_max, ...
+    std::uint64_t seed = 0;      ///< the seed the run used
+    ReliefDesign design;         ///< the certified optimum (magnitudes below the resolution reported as 0)
     /// The search's best had magnitudes below the resolution: the reported design is the best of its
     /// neighbours with each of them 0 or the resolution (GearReliefProblem::resolution_choices).
     bool resolution_applied = false;
     std::size_t resolution_evaluations = 0;  ///< exact evaluations of those neighbours (in the bookkeeping)
-    double search_best_value = 0.0;  ///< the search's best value (objective_value unless resolution_applied)
-    contact::SteEvaluation eval;      ///< its exact STE evaluation
+    double search_best_value = 0.0;          ///< the search's best value (objective_value unless resolution_applied)
+    contact::SteEvaluation eval;             ///< its exact STE evaluation
     contact::SteSummary ste;
     double objective_value = 0.0;                     ///< == run.best_value (certified)
     std::optional<design::RobustValue> robust_value;  ///< robust objective: its statistics

@@ -96,7 +96,7 @@ struct Basin {
 struct BasinSearchResult {
     std::vector<Basin> basins;  ///< best first (at most 200 kept)
     std::size_t starts = 0, evaluations = 0;
-    std::size_t searches = 1;  ///< independent searches run (1 + the restarts begun)
+    std::size_t searches = 1;                         ///< independent searches run (1 + the restarts begun)
     std::size_t starts_by_kind[5] = {0, 0, 0, 0, 0};  ///< indexed by StartKind
     std::string stop_reason;
     bool converged = false;  ///< stopped by the confirmation rule, not by a limit
