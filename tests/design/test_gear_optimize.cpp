@@ -105,6 +105,7 @@ TEST_CASE("optimize_gear: the case's relief is the reference, on the case's obje
         design::RobustSettings rs;
         rs.samples = 4;
         o.robust = rs;
+        o.optimize.pipeline.surrogate = opt::SurrogateMode::on;  // not by the measured rule: the same run anywhere
         const design::GearOptimizeSummary rb = design::optimize_gear(model, c.geometry, o);
         const auto nominal = std::make_shared<const design::GearReliefProblem>(
             model, drawing.shape, design::GearObjective::peak_to_peak, o.torque_Nmm, o.max_magnitude_um);

@@ -259,6 +259,7 @@ TEST_CASE("restarts: a converged search begins again blind to its basins, and th
     PipelineOptions o;
     o.max_seconds = 0.0;
     o.seed = 3;
+    o.basins.restarts = 0;
     const PipelineResult one = run_pipeline(p, o);
     REQUIRE(one.basins.converged);  // with evaluations left: so a restart has room
     REQUIRE(one.basins.searches == 1);
