@@ -59,7 +59,7 @@ struct BasinSearchOptions {
     double recombination_share = 0.2;     ///< of the drawn starts: recombinations (the rest: perturbations)
     std::size_t exploration_ramp = 30;    ///< starts over which the exploring shares grow from 0 (0: at once)
     double perturb_step = 0.15;           ///< perturbation: uniform in +-s (scaled) per coordinate, where s is
-    double perturb_step_min = 0.15;       ///< ... log-uniform in [perturb_step_min, perturb_step] per start
+    double perturb_step_min = 0.02;       ///< ... log-uniform in [perturb_step_min, perturb_step] per start
     std::size_t perturb_coordinates = 8;  ///< coordinates perturbed (a random subset), >= 1
     std::size_t elite = 4;                ///< perturbations and recombinations start from the best `elite` basins
     double elite_separation = 0.1;        ///< ... each this far (max norm, scaled) from the better ones
