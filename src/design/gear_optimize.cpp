@@ -2,12 +2,15 @@
 // the certification with the curve.
 #include <gearopt/design/gear_optimize.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/common/units.hpp>
+#include <gearopt/optimize/minimax.hpp>
+#include <gearopt/optimize/polish.hpp>
 
 namespace gearopt::design {
 
@@ -73,6 +76,47 @@ std::string exact_digits(double v) {
     return b;
 }
 
+/// `inner` with some coordinates held at the values of `base`: the problem of the others (a polish of the
+/// parameters left free when magnitudes below the resolution are made 0 or the resolution).
+class HeldProblem final : public opt::Problem {
+public:
+    HeldProblem(const opt::Problem& inner, std::vector<double> base, const std::vector<std::size_t>& held)
+        : inner_(inner), base_(std::move(base)) {
+        for (std::size_t k = 0; k < base_.size(); ++k)
+            if (std::find(held.begin(), held.end(), k) == held.end()) free_.push_back(k);
+    }
+    [[nodiscard]] std::size_t dimension() const override { return free_.size(); }
+    [[nodiscard]] opt::Bounds bounds() const override {
+        const opt::Bounds b = inner_.bounds();
+        opt::Bounds r;
+        for (std::size_t k : free_) r.lower.push_back(b.lower[k]), r.upper.push_back(b.upper[k]);
+        return r;
+    }
+    [[nodiscard]] std::optional<double> evaluate(std::span<const double> x) const override {
+        return inner_.evaluate(full(x));
+    }
+    [[nodiscard]] std::string name() const override { return inner_.name() + " (magnitudes held)"; }
+    [[nodiscard]] bool has_curve() const override { return inner_.has_curve(); }
+    [[nodiscard]] std::optional<opt::CurveEvaluation> evaluate_curve(std::span<const double> x) const override {
+        return inner_.evaluate_curve(full(x));
+    }
+    [[nodiscard]] std::vector<double> reduced(std::span<const double> x) const {
+        std::vector<double> r;
+        for (std::size_t k : free_) r.push_back(x[k]);
+        return r;
+    }
+    [[nodiscard]] std::vector<double> full(std::span<const double> x) const {
+        std::vector<double> f = base_;
+        for (std::size_t i = 0; i < free_.size(); ++i) f[free_[i]] = x[i];
+        return f;
+    }
+
+private:
+    const opt::Problem& inner_;
+    std::vector<double> base_;
+    std::vector<std::size_t> free_;
+};
+
 // Step 4: the reported curve and values come from an exact evaluation of the reported design.
 void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGeometry& geometry, double torque,
              GearOptimizeSummary& s) {
@@ -80,19 +124,53 @@ void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGe
     if (r.status != opt::OptimizeStatus::completed) throw NumericalError(r.message);
     // The reported design: the search's best with the magnitudes below the resolution set to 0. When that
     // changes it, the reported figures are its own exact evaluation (and say so); else they must be the run's.
-    // When the search's best has magnitudes below the resolution, the reported design is the best of its
-    // manufacturable neighbours (each such magnitude 0 or the resolution), each evaluated exactly and counted:
-    // setting them all to 0 alone lost 15 % on a pair (0.4255 -> 0.4905 um).
+    // When the search's best has magnitudes below the resolution, the reported design is the best
+    // manufacturable design near it: each such magnitude 0 or the resolution (its neighbours), and from each
+    // neighbour a polish of the other parameters with those magnitudes held (a design the polish ends on with
+    // magnitudes below the resolution gets its own neighbours, unpolished). Every design is evaluated exactly
+    // and counted. Setting them all to 0 alone lost 15 % on a pair (0.4255 -> 0.4905 um); the neighbours alone
+    // lost 4.9 % on FZG C (p01: 1.437291 -> 1.507785 um, where a design without that relief has 1.437817 um).
     s.search_best_value = r.best_value;
     s.resolution_applied = !same_design(t.nominal->reported_design(r.best_x), t.nominal->design(r.best_x));
     std::vector<double> chosen = r.best_x;
     const std::vector<std::vector<double>> choices = t.nominal->resolution_choices(r.best_x);
     if (choices.size() > 1) {  // else at most the start of a relief of no magnitude moves: the same design
         double best = kInf;
-        for (const std::vector<double>& y : choices) {
-            const std::optional<double> v = t.target().evaluate(y);
-            ++s.resolution_evaluations;
+        const auto consider = [&](const std::vector<double>& y, std::optional<double> v) {
+            if (!v) {
+                v = t.target().evaluate(y);
+                ++s.resolution_evaluations;
+            }
             if (v && *v < best) best = *v, chosen = y;
+        };
+        for (const std::vector<double>& y : choices) consider(y, std::nullopt);
+        // The polish of each neighbour: as the pipeline's final polish, on at most 300 evaluations and 5 % of the
+        // search's (an expensive objective's run of 1000 gets 50 per neighbour).
+        const std::size_t polish_budget = std::clamp<std::size_t>(r.evaluations / 20, 20, 300);
+        std::vector<std::size_t> held;
+        for (std::size_t k = 0; k < r.best_x.size(); ++k)
+            if (choices[0][k] != r.best_x[k]) held.push_back(k);
+        for (const std::vector<double>& y : choices) {
+            const HeldProblem sub(t.target(), y, held);
+            opt::EvaluationRecorder rec(sub);
+            opt::PolishResult p;
+            if (sub.has_curve()) {
+                opt::MinimaxPolishOptions m;
+                m.max_evaluations = polish_budget;
+                p = opt::minimax_polish(rec, sub.reduced(y), m);
+            } else {
+                opt::PolishOptions b;
+                b.max_evaluations = polish_budget;
+                p = opt::polish(rec, sub.reduced(y), b);
+            }
+            s.resolution_evaluations += rec.evaluations();
+            if (p.best_x.empty()) continue;
+            const std::vector<double> z = sub.full(p.best_x);
+            const std::vector<std::vector<double>> again = t.nominal->resolution_choices(z);
+            if (again.size() == 1)
+                consider(z, p.best_value);
+            else
+                for (const std::vector<double>& w : again) consider(w, std::nullopt);
         }
         if (!std::isfinite(best))
             throw NumericalError(

@@ -70,7 +70,8 @@ std::string optimize_report(const design::GearOptimizeSummary& s, const design::
     if (s.resolution_evaluations > 0) {
         std::snprintf(b, sizeof b,
                       "; %zu of them the optimum's designs with each relief below the resolution made 0 or the "
-                      "resolution, the best kept: %.6f um searched, %.6f um reported",
+                      "resolution, and polishes of the others with those held, the best kept: %.6f um searched, "
+                      "%.6f um reported",
                       s.resolution_evaluations, s.search_best_value, s.objective_value);
         t += b;
     }

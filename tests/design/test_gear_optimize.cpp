@@ -124,3 +124,42 @@ TEST_CASE("optimize_gear: the case's relief is the reference, on the case's obje
         CHECK_FALSE(design::optimize_gear(model, c.geometry, o).reference_in_search_range);
     }
 }
+
+TEST_CASE("optimize_gear: magnitudes below the resolution give the best manufacturable design near the optimum",
+          "[exact]") {
+    // A resolution of 5 um makes such an optimum likely; the reported design has every magnitude 0 or at least
+    // the resolution, is no worse than any neighbour of the search's best (each such magnitude 0 or the
+    // resolution), and the polishes of the others with those held are counted.
+    const io::Case c = io::load_case(test::source_path("configs/paper_case_a.toml"));
+    const auto model = test::model_of(c, 0.5, 16);
+    design::GearOptimizeOptions o = short_run(c);
+    o.optimize.pipeline.budget = 400;
+    o.optimize.pipeline.max_seconds = 0.0;
+    o.optimize.pipeline.surrogate = opt::SurrogateMode::off;
+    o.design_space.magnitude_resolution_um = 5.0;
+    const design::CaseProblem problem = design::make_case_problem(
+        model, {o.objective, o.shape, o.max_magnitude_um, o.torque_Nmm, o.robust, o.load_range, o.design_space});
+    bool seen = false;
+    for (std::uint64_t seed = 1; seed <= 6 && !seen; ++seed) {
+        o.optimize.seed = seed;
+        const design::GearOptimizeSummary r = design::optimize_gear(model, c.geometry, o);
+        const auto choices = problem.nominal->resolution_choices(r.run.best_x);
+        if (choices.size() == 1) continue;
+        seen = true;
+        INFO("seed " << seed << ": searched " << r.search_best_value << ", reported " << r.objective_value);
+        CHECK(r.resolution_applied);
+        for (const double m : {r.design.pinion.tip_mag_um, r.design.pinion.root_mag_um, r.design.gear.tip_mag_um,
+                               r.design.gear.root_mag_um})
+            CHECK((m == 0.0 || m >= 5.0 - 1e-12));
+        for (const auto& y : choices) {
+            const std::optional<double> v = problem.target().evaluate(y);
+            REQUIRE(v);
+            CHECK(r.objective_value <= *v);
+        }
+        CHECK(r.resolution_evaluations > choices.size());  // the neighbours and the polishes from them
+        CHECK(r.exact_evaluations == r.run.evaluations + 2 + r.resolution_evaluations);
+        CHECK(r.ste_evaluations == r.exact_evaluations);
+        CHECK(r.objective_value == *problem.target().evaluate(problem.nominal->parameters(r.design)));
+    }
+    CHECK(seen);  // else the test proves nothing: a seed whose optimum has such a magnitude must be found
+}

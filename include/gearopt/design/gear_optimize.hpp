@@ -56,9 +56,10 @@ struct GearOptimizeSummary {
     std::uint64_t seed = 0;      ///< the seed the run used
     ReliefDesign design;         ///< the certified optimum (magnitudes below the resolution reported as 0)
     /// The search's best had magnitudes below the resolution: the reported design is the best of its
-    /// neighbours with each of them 0 or the resolution (GearReliefProblem::resolution_choices).
+    /// neighbours with each of them 0 or the resolution (GearReliefProblem::resolution_choices) and of the
+    /// polishes of the other parameters from each neighbour with those magnitudes held.
     bool resolution_applied = false;
-    std::size_t resolution_evaluations = 0;  ///< exact evaluations of those neighbours (in the bookkeeping)
+    std::size_t resolution_evaluations = 0;  ///< exact evaluations of those designs (in the bookkeeping)
     double search_best_value = 0.0;          ///< the search's best value (objective_value unless resolution_applied)
     contact::SteEvaluation eval;             ///< its exact STE evaluation
     contact::SteSummary ste;
