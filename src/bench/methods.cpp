@@ -308,11 +308,7 @@ std::vector<BenchMethod> make_bench_registry() {
         pipeline_method(
             "pipeline-cmaes-long",
             "pipeline with one CMA-ES run on 30 % of the budget (no stop, no restart) before the basin search",
-            [](opt::PipelineOptions& p) {
-                p.cmaes_fraction = 0.3;
-                p.cmaes.tol_x = 1e-300, p.cmaes.tol_fun = 0.0;
-                p.cmaes.stall_generations = std::size_t{1} << 40;
-            }),
+            [](opt::PipelineOptions& p) { p.cmaes_fraction = 0.3, p.cmaes_restarts = false; }),
         pipeline_method("pipeline-surrogate",
                         "pipeline with the surrogate on whatever the measured rule says (surrogate = \"on\")",
                         [](opt::PipelineOptions& p) { p.surrogate = opt::SurrogateMode::on; }),

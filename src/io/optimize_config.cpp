@@ -49,6 +49,7 @@ void read_pipeline(TableReader& r, OptimizeSettings& s) {
     p.cmaes_evaluations = static_cast<std::size_t>(r.integer_or(
         "cmaes_evaluations", static_cast<long long>(p.cmaes_evaluations),
         [](long long v) { return v >= 0 && v <= 10000000; }, "0 <= cmaes_evaluations <= 1e7"));
+    p.cmaes_restarts = r.boolean_or("cmaes_restarts", p.cmaes_restarts);
     p.basins.exploration_ramp = static_cast<std::size_t>(r.integer_or(
         "exploration_ramp", static_cast<long long>(p.basins.exploration_ramp),
         [](long long v) { return v >= 0 && v <= 100000; }, "0 <= exploration_ramp <= 1e5"));

@@ -125,6 +125,24 @@ TEST_CASE("CMA-ES with restarts: sphere and Rastrigin minima, budget, determinis
     CHECK(r1.best_x == r2.best_x);
 }
 
+TEST_CASE("cmaes_restarts = false: the pipeline's CMA-ES phase is one run over its whole share", "[exact]") {
+    const Rastrigin rastrigin(4);  // CMA-ES converges into a local basin early and would restart
+    PipelineOptions o;
+    o.max_seconds = 0.0;
+    o.budget = 4000;
+    o.cmaes_fraction = 0.5;
+    o.surrogate = SurrogateMode::off;
+    o.seed = 3;
+    const PipelineResult with = run_pipeline(rastrigin, o);
+    CHECK(with.cmaes_evaluations == 2000);
+    CHECK(with.cmaes_runs > 1);
+    o.cmaes_restarts = false;
+    const PipelineResult one = run_pipeline(rastrigin, o);
+    CHECK(one.cmaes_evaluations == 2000);
+    CHECK(one.cmaes_runs == 1);
+    CHECK(one.evaluations <= o.budget);
+}
+
 TEST_CASE("the pipeline is deterministic for any thread count and respects the budget", "[determinism]") {
     const Rastrigin p(4);
     PipelineOptions o;
