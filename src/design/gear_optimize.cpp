@@ -9,8 +9,7 @@
 
 #include <gearopt/common/error.hpp>
 #include <gearopt/common/units.hpp>
-#include <gearopt/optimize/minimax.hpp>
-#include <gearopt/optimize/polish.hpp>
+#include <gearopt/optimize/pipeline.hpp>
 
 namespace gearopt::design {
 
@@ -118,17 +117,17 @@ private:
 };
 
 // Step 4: the reported curve and values come from an exact evaluation of the reported design.
+// `polish`: the case's pipeline settings, whose polish (kind and options) the manufacturable designs get.
 void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGeometry& geometry, double torque,
-             GearOptimizeSummary& s) {
+             const opt::PipelineOptions& polish, GearOptimizeSummary& s) {
     const opt::OptimizeSummary& r = s.run;
     if (r.status != opt::OptimizeStatus::completed) throw NumericalError(r.message);
-    // The reported design: the search's best with the magnitudes below the resolution set to 0. When that
-    // changes it, the reported figures are its own exact evaluation (and say so); else they must be the run's.
-    // When the search's best has magnitudes below the resolution, the reported design is the best
+    // The reported design: the search's best, unless it has magnitudes below the resolution; then the best
     // manufacturable design near it: each such magnitude 0 or the resolution (its neighbours), and from each
-    // neighbour a polish of the other parameters with those magnitudes held (a design the polish ends on with
-    // magnitudes below the resolution gets its own neighbours, unpolished). Every design is evaluated exactly
-    // and counted. Setting them all to 0 alone lost 15 % on a pair (0.4255 -> 0.4905 um); the neighbours alone
+    // neighbour the case's polish of the other parameters with those magnitudes held (a design the polish ends
+    // on with magnitudes below the resolution gets its own neighbours, unpolished). Every design is evaluated
+    // exactly and counted, and the reported figures are the reported design's own exact evaluation (else they
+    // must be the run's). Setting them all to 0 alone lost 15 % on a pair (0.4255 -> 0.4905 um); the neighbours alone
     // lost 4.9 % on FZG C (p01: 1.437291 -> 1.507785 um, where a design without that relief has 1.437817 um).
     s.search_best_value = r.best_value;
     s.resolution_applied = !same_design(t.nominal->reported_design(r.best_x), t.nominal->design(r.best_x));
@@ -143,9 +142,8 @@ void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGe
             }
             if (v && *v < best) best = *v, chosen = y;
         };
-        for (const std::vector<double>& y : choices) consider(y, std::nullopt);
-        // The polish of each neighbour: as the pipeline's final polish, on at most 300 evaluations and 5 % of the
-        // search's (an expensive objective's run of 1000 gets 50 per neighbour).
+        // Each neighbour is the start of its polish, on at most 300 evaluations and 5 % of the search's (an
+        // expensive objective's run of 1000 gets 50 per neighbour); the polish's first evaluation is its value.
         const std::size_t polish_budget = std::clamp<std::size_t>(r.evaluations / 20, 20, 300);
         std::vector<std::size_t> held;
         for (std::size_t k = 0; k < r.best_x.size(); ++k)
@@ -153,17 +151,13 @@ void certify(const CaseProblem& t, const contact::MeshModel& model, const PairGe
         for (const std::vector<double>& y : choices) {
             const HeldProblem sub(t.target(), y, held);
             opt::EvaluationRecorder rec(sub);
-            opt::PolishResult p;
-            if (sub.has_curve()) {
-                opt::MinimaxPolishOptions m;
-                m.max_evaluations = polish_budget;
-                p = opt::minimax_polish(rec, sub.reduced(y), m);
-            } else {
-                opt::PolishOptions b;
-                b.max_evaluations = polish_budget;
-                p = opt::polish(rec, sub.reduced(y), b);
-            }
+            const opt::PolishResult p = opt::polish_from(rec, sub.reduced(y), polish, polish_budget);
             s.resolution_evaluations += rec.evaluations();
+            if (p.status == opt::RunStatus::not_run) {  // no polish in this case: the neighbour alone
+                consider(y, std::nullopt);
+                continue;
+            }
+            if (std::isfinite(p.start_value)) consider(y, p.start_value);
             if (p.best_x.empty()) continue;
             const std::vector<double> z = sub.full(p.best_x);
             const std::vector<std::vector<double>> again = t.nominal->resolution_choices(z);
@@ -239,7 +233,7 @@ GearOptimizeSummary optimize_gear(const std::shared_ptr<const contact::MeshModel
     fit_ga_coding(o, *t.nominal, options.roll_angle_bits, options.magnitude_bits);
     s.seed = o.seed.value_or(o.ga.seed);
     s.run = opt::optimize(t.target(), o);
-    certify(t, *model, geometry, torque, s);
+    certify(t, *model, geometry, torque, options.optimize.pipeline, s);
     // The budget covers the search; the baseline, the reference (a case's relief, and its robust or load-range
     // statistic) and the certification come on top and are counted as such.
     const std::size_t per_design = t.ste_per_design();

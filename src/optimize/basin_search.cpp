@@ -126,6 +126,8 @@ public:
         // The basins of the earlier searches join this one's list (the same basin found by two searches is one,
         // with both searches' hits).
         for (std::size_t a = 0; a < archive_.size(); ++a) {
+            // One pass, near or of the same value (basin_of tries nearness over all basins first; the two orders
+            // give different reports on case D, so this one is kept as measured).
             std::size_t hit = basins_.size();
             for (std::size_t i = 0; i < basins_.size() && hit == basins_.size(); ++i)
                 if (scaled_distance(archive_canonical_[a], canonical_[i]) <= o_.basin_radius ||
@@ -353,21 +355,22 @@ private:
         }
     }
 
+    /// The basin of a design (its canonical form `cx`, its value): the first one whose best design is close to
+    /// it (both as the problem's canonical designs: coordinates that do nothing, such as the start of a relief of
+    /// zero magnitude, do not count), else the first of the same value to the relative `improvement` (a flat
+    /// valley, whose designs differ where the objective does not); basins_.size() if none.
+    std::size_t basin_of(const std::vector<double>& cx, double value) const {
+        for (std::size_t i = 0; i < basins_.size(); ++i)
+            if (scaled_distance(cx, canonical_[i]) <= o_.basin_radius) return i;
+        for (std::size_t i = 0; i < basins_.size(); ++i)
+            if (std::abs(value - basins_[i].value) <= o_.improvement * basins_[i].value) return i;
+        return basins_.size();
+    }
+
     void join(const std::vector<double>& x, double value, const Start& s, std::size_t entered) {
-        // The same basin: the one the polish stopped for, or one whose best design is close to this one (both
-        // as the problem's canonical designs: coordinates that do nothing, such as the start of a relief of
-        // zero magnitude, do not count).
-        std::size_t hit = entered;
+        // The same basin: the one the polish stopped for, or basin_of.
         const std::vector<double> cx = rec_.problem().canonical(x);
-        for (std::size_t i = 0; i < basins_.size() && hit == basins_.size(); ++i)
-            if (scaled_distance(cx, canonical_[i]) <= o_.basin_radius) {
-                hit = i;
-                break;
-            }
-        // ... or one of the same value to the relative `improvement`: a flat valley, whose designs differ where the
-        // objective does not.
-        for (std::size_t i = 0; i < basins_.size() && hit == basins_.size(); ++i)
-            if (std::abs(value - basins_[i].value) <= o_.improvement * basins_[i].value) hit = i;
+        std::size_t hit = entered == basins_.size() ? basin_of(cx, value) : entered;
         if (hit == basins_.size()) {
             if (basins_.size() == kMaxBasins) {  // drop the worst basin
                 const auto worst = std::max_element(basins_.begin(), basins_.end(),

@@ -103,24 +103,31 @@ void PipelineOptions::validate(std::size_t dimension) const {
     bobyqa.validate();
 }
 
-std::size_t polish_best(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, PipelineResult* res) {
-    if (!rec.has_best() || budget < 2) return 0;
+PolishResult polish_from(EvaluationRecorder& rec, std::span<const double> start, const PipelineOptions& o,
+                         std::size_t budget) {
+    if (budget < 2) return {};
     const PolishKind kind = resolved_polish(o, rec.problem());
-    PolishResult p;
     if (kind == PolishKind::minimax) {
         MinimaxPolishOptions m = o.minimax;
         m.max_evaluations = budget;
         m.threads = o.threads;
-        p = minimax_polish(rec, rec.best_x(), m);
-    } else if (kind == PolishKind::bobyqa) {
+        return minimax_polish(rec, start, m);
+    }
+    if (kind == PolishKind::bobyqa) {
         PolishOptions b = o.bobyqa;
         b.max_evaluations = budget;
-        p = polish(rec, rec.best_x(), b);
-    } else {
-        return 0;
+        return polish(rec, start, b);
     }
+    return {};
+}
+
+std::size_t polish_best(EvaluationRecorder& rec, const PipelineOptions& o, std::size_t budget, PipelineResult* res) {
+    if (!rec.has_best()) return 0;
+    const std::vector<double> start = rec.best_x();
+    const PolishResult p = polish_from(rec, start, o, budget);
+    if (p.status == RunStatus::not_run) return 0;
     if (res) {
-        res->polish_used = to_string(kind);
+        res->polish_used = to_string(resolved_polish(o, rec.problem()));
         res->polish_stop_reason = p.stop_reason;
     }
     return p.evaluations;

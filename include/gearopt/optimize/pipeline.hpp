@@ -111,5 +111,9 @@ struct PipelineResult {
 /// (optional) receives the polish used and its stop reason.
 std::size_t polish_best(EvaluationRecorder& recorder, const PipelineOptions& options, std::size_t budget,
                         PipelineResult* result = nullptr);
+/// The same polish from `start` (problem units); not run (status not_run, no best point) where options.polish
+/// is none or `budget` < 2.
+[[nodiscard]] PolishResult polish_from(EvaluationRecorder& recorder, std::span<const double> start,
+                                       const PipelineOptions& options, std::size_t budget);
 
 }  // namespace gearopt::opt
