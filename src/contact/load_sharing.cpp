@@ -17,8 +17,11 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <memory_resource>
 #include <optional>
 
 namespace gearopt::contact {
@@ -37,6 +40,11 @@ constexpr double kUserSlopeFloor = 1e-10;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+// A mesh position has at most six candidate contacts (pairs n = -2..3), so the solver's vectors and its
+// Newton matrices live on the stack for n <= kSmall (no heap allocation per position: it cost about a
+// tenth of an optimization's time); larger problems, which only direct callers pose, use heap storage.
+constexpr int kSmall = 8;
+
 // A local term bound for evaluation.
 using Law = std::variant<std::monostate, HertzLaw, const LocalLaw*>;
 
@@ -52,10 +60,17 @@ std::string index_key(const char* name, int i, int j) {
     return std::string(name) + "(" + std::to_string(i) + "," + std::to_string(j) + ")";
 }
 
+/// MaxN: the largest n the storage holds (Eigen::Dynamic: any).
+template <int MaxN>
 class Solver {
+    static constexpr int MaxJ = MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1;  // the Jacobian's rows
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxJ, 1>;
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxJ, MaxJ>;
+
 public:
     Solver(const LoadSharingProblem& p, const LoadSharingOptions& o) : p_(p), o_(o), n_(int(p.separation.size())) {
         laws_.reserve(n_);
+        active_.reserve(n_);
         floor_slope_.assign(std::size_t(n_), 0.0);
         for (int i = 0; i < n_; ++i) {
             if (p.local.empty() || std::holds_alternative<std::monostate>(p.local[i]))
@@ -79,7 +94,7 @@ private:
     // Residual of the equality problem on the working set at (f, ste): rows of active_, then the
     // torque balance. Returns the scaled squared norm; `slopes` gets dδ/dF per active row; `ok` says
     // whether every row is within tolerance (rounding floor included).
-    double residual(const VectorXd& f, double ste, VectorXd& r, VectorXd& slopes, bool& ok) const;
+    double residual(const Vec& f, double ste, Vec& r, Vec& slopes, bool& ok) const;
 
     // Newton on the working set from (f_, ste_); result in (y_, ste_y_). False on failure (status set).
     bool solve_working_set();
@@ -89,19 +104,23 @@ private:
     const LoadSharingProblem& p_;
     const LoadSharingOptions& o_;
     int n_;
-    std::vector<Law> laws_;
-    double load_ = 0;                  // W [N]
-    double compliance_ = 1;            // λ_s [mm/N], scale of the Jacobian
-    std::vector<double> floor_slope_;  // δ_i'(F_floor) [mm/N]
-    std::vector<int> active_;          // working set S
-    VectorXd f_, y_;                   // feasible iterate, minimiser on S (n, zeros off S)
+    // The three lists below take their memory from this buffer (the heap only beyond it).
+    std::array<std::byte, kSmall*(sizeof(Law) + sizeof(double) + sizeof(int)) + 256> buffer_;
+    std::pmr::monotonic_buffer_resource memory_{buffer_.data(), buffer_.size()};
+    std::pmr::vector<Law> laws_{&memory_};
+    double load_ = 0;                                 // W [N]
+    double compliance_ = 1;                           // λ_s [mm/N], scale of the Jacobian
+    std::pmr::vector<double> floor_slope_{&memory_};  // δ_i'(F_floor) [mm/N]
+    std::pmr::vector<int> active_{&memory_};          // working set S
+    Vec f_, y_;                                       // feasible iterate, minimiser on S (n, zeros off S)
     double ste_ = 0, ste_y_ = 0;
     int iterations_ = 0;
     LoadSharingStatus status_ = LoadSharingStatus::not_computed;
     std::string message_;
 };
 
-double Solver::residual(const VectorXd& f, double ste, VectorXd& r, VectorXd& slopes, bool& ok) const {
+template <int MaxN>
+double Solver<MaxN>::residual(const Vec& f, double ste, Vec& r, Vec& slopes, bool& ok) const {
     const int m = int(active_.size());
     const MatrixXd& lam = p_.compliance;
     const double approach_scale = compliance_ * load_;
@@ -131,11 +150,12 @@ double Solver::residual(const VectorXd& f, double ste, VectorXd& r, VectorXd& sl
     return norm2;
 }
 
-bool Solver::solve_working_set() {
+template <int MaxN>
+bool Solver<MaxN>::solve_working_set() {
     const int m = int(active_.size());
-    VectorXd r(m + 1), r_trial(m + 1), slopes(m), slopes_trial(m), step(m + 1), f_trial(n_);
-    MatrixXd jac(m + 1, m + 1);
-    VectorXd f = f_;
+    Vec r(m + 1), r_trial(m + 1), slopes(m), slopes_trial(m), step(m + 1), f_trial(n_);
+    Mat jac(m + 1, m + 1);
+    Vec f = f_;
     double ste = ste_;
     bool ok = false;
     double norm2 = residual(f, ste, r, slopes, ok);
@@ -166,7 +186,7 @@ bool Solver::solve_working_set() {
         }
         jac(m, m) = 0;
         step[m] = -r[m] / load_;
-        const Eigen::PartialPivLU<MatrixXd> lu(jac);
+        const Eigen::PartialPivLU<Mat> lu(jac);
         // Partial pivoting does not reveal rank reliably, but a singular working set shows as a pivot
         // at rounding level against the O(1) entries of the scaled matrix.
         if (!(lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 64 * kEps * jac.cwiseAbs().maxCoeff())) {
@@ -207,7 +227,8 @@ bool Solver::solve_working_set() {
     return true;
 }
 
-LoadSharingResult Solver::run() {
+template <int MaxN>
+LoadSharingResult Solver<MaxN>::run() {
     LoadSharingResult res;
     load_ = p_.total_load;
     const VectorXd& g = p_.separation;
@@ -216,7 +237,7 @@ LoadSharingResult Solver::run() {
     for (int i = 1; i < n_; ++i)
         if (g[i] / c[i] < g[first] / c[first]) first = i;
 
-    f_ = VectorXd::Zero(n_);
+    f_ = Vec::Zero(n_);
     if (load_ == 0) {  // rigid-body contact: the first contact to close just touches
         ste_ = g[first] / c[first];
         status_ = LoadSharingStatus::converged;
@@ -311,7 +332,8 @@ LoadSharingResult Solver::run() {
     return res;
 }
 
-void Solver::finish(LoadSharingResult& res) const {
+template <int MaxN>
+void Solver<MaxN>::finish(LoadSharingResult& res) const {
     res.status = status_;
     res.message = message_;
     res.iterations = iterations_;
@@ -392,7 +414,8 @@ LoadSharingResult solve_load_sharing(const LoadSharingProblem& p, const LoadShar
         throw input_error("LoadSharingOptions", "tolerance", options.tolerance, "0 < tol <= 1e-3");
     if (!(options.gap_tolerance >= 0 && options.gap_tolerance <= 1e-3))
         throw input_error("LoadSharingOptions", "gap_tolerance", options.gap_tolerance, "0 <= tol <= 1e-3");
-    return Solver(p, options).run();
+    if (p.separation.size() <= kSmall) return Solver<kSmall>(p, options).run();
+    return Solver<Eigen::Dynamic>(p, options).run();
 }
 
 }  // namespace gearopt::contact
