@@ -97,7 +97,11 @@ std::vector<double> to_problem(const Bounds& b, const std::vector<double>& u) {
 }
 
 // For each entry of `base`, the matching entry of `other` (by index, or by group and nearest position);
-// -1 if none.
+// -1 if none. Entries of one group at one position (the two one-sided limits at a jump of the curve, the
+// two ends of a bracket) match in their order: the r-th such entry of `base` the r-th of `other` at the
+// nearest position. Matching both to the first would give the second the jump divided by the difference
+// step as its derivative, a model that forbids every step across it (measured on p13: a polish stopped
+// 1.1 % above a point that a straight descent reaches).
 std::vector<std::ptrdiff_t> match(const CurveEvaluation& base, const CurveEvaluation& other) {
     std::vector<std::ptrdiff_t> m(base.curve.size(), -1);
     if (base.group.empty() || other.group.empty()) {
@@ -106,10 +110,22 @@ std::vector<std::ptrdiff_t> match(const CurveEvaluation& base, const CurveEvalua
         return m;
     }
     for (std::size_t k = 0; k < m.size(); ++k) {
+        std::size_t rank = 0;  // earlier entries of base at the same group and position
+        for (std::size_t q = 0; q < k; ++q)
+            if (base.group[q] == base.group[k] && base.position[q] == base.position[k]) ++rank;
         double best = kInf;
+        std::ptrdiff_t first = -1;
         for (std::size_t j = 0; j < other.curve.size(); ++j)
             if (other.group[j] == base.group[k] && std::abs(other.position[j] - base.position[k]) < best)
-                best = std::abs(other.position[j] - base.position[k]), m[k] = static_cast<std::ptrdiff_t>(j);
+                best = std::abs(other.position[j] - base.position[k]), first = static_cast<std::ptrdiff_t>(j);
+        if (first < 0) continue;
+        // The rank-th entry of other at that position, if it has so many.
+        const double at = other.position[static_cast<std::size_t>(first)];
+        for (std::size_t j = static_cast<std::size_t>(first); j < other.curve.size(); ++j)
+            if (other.group[j] == base.group[k] && other.position[j] == at && rank-- == 0) {
+                m[k] = static_cast<std::ptrdiff_t>(j);
+                break;
+            }
     }
     return m;
 }

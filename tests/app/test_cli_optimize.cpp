@@ -43,7 +43,11 @@ TEST_CASE("optimize writes a certified result that gearopt ste reproduces to 1e-
     const auto r = nlohmann::json::parse(test::read_file(dir + "/result.json"));
     CHECK(r["certified"].get<bool>());
     CHECK(r["strategy"] == "pipeline");
-    CHECK(r["exact_evaluations"].get<long long>() <= 300 + 2);  // the pipeline's budget + baseline and certification
+    // The search within the pipeline's budget; on top the baseline, the certification and the designs near
+    // the optimum a grinder can make when its magnitudes fall below the resolution.
+    CHECK(r["search_evaluations"].get<long long>() <= 300);
+    CHECK(r["exact_evaluations"].get<long long>() ==
+          r["search_evaluations"].get<long long>() + 2 + r["resolution_evaluations"].get<long long>());
     CHECK(r["polish"]["algorithm"] == "minimax");
     CHECK(r["ste_peak_to_peak_um"].get<double>() < r["baseline_peak_to_peak_um"].get<double>());
     const std::string sdir = (tmp.path / "ste").string();

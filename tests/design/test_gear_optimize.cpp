@@ -159,7 +159,8 @@ TEST_CASE("optimize_gear: magnitudes below the resolution give the best manufact
         CHECK(r.resolution_evaluations > choices.size());  // the neighbours and the polishes from them
         CHECK(r.exact_evaluations == r.run.evaluations + 2 + r.resolution_evaluations);
         CHECK(r.ste_evaluations == r.exact_evaluations);
-        CHECK(r.objective_value == *problem.target().evaluate(problem.nominal->parameters(r.design)));
+        // The exact evaluation of the reported design itself (through parameters() it may move by an ulp).
+        CHECK(r.objective_value == problem.nominal->objective_of(model->evaluate(r.design, o.torque_Nmm)));
     }
     CHECK(seen);  // else the test proves nothing: a seed whose optimum has such a magnitude must be found
 }

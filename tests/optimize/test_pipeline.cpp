@@ -203,6 +203,43 @@ private:
 };
 }  // namespace
 
+namespace {
+// A curve with a jump, as the STE has one at a profile end: two entries of one group at one position (its
+// one-sided limits, 1 and 1.5, constant), a bowl 2 + (x0 - 0.8)^2 + (x1 - 0.3)^2 above them and 0 below.
+// The peak-to-peak is the bowl: minimum 2 at (0.8, 0.3). Each entry of the jump must match its own side in
+// the difference probes: matched both to the first, the second gets the jump / the step as a derivative, and
+// the polish from (0.2, 0.1) crept to 2.31 in its 298 evaluations (measured before the fix).
+class JumpCurve final : public Problem {
+public:
+    std::size_t dimension() const override { return 2; }
+    Bounds bounds() const override { return {{0.0, 0.0}, {1.0, 1.0}}; }
+    std::optional<double> evaluate(std::span<const double> x) const override { return bowl(x); }
+    bool has_curve() const override { return true; }
+    std::optional<CurveEvaluation> evaluate_curve(std::span<const double> x) const override {
+        CurveEvaluation c;
+        c.value = bowl(x);
+        c.curve = {0.0, bowl(x), 1.0, 1.5};
+        c.group = {0, 0, 1, 1};
+        c.position = {0.0, 1.0, 0.5, 0.5};
+        return c;
+    }
+
+private:
+    static double bowl(std::span<const double> x) {
+        return 2.0 + (x[0] - 0.8) * (x[0] - 0.8) + (x[1] - 0.3) * (x[1] - 0.3);
+    }
+};
+}  // namespace
+
+TEST_CASE("the minimax polish matches the one-sided limits at a jump of the curve side by side", "[known-optimum]") {
+    const JumpCurve p;
+    const PolishResult r = minimax_polish(p, std::vector<double>{0.2, 0.1}, MinimaxPolishOptions{});
+    INFO(r.best_value << " after " << r.evaluations << " evaluations, " << r.stop_reason);
+    CHECK(r.best_value == Approx(2.0).epsilon(1e-9));
+    CHECK(std::abs(r.best_x[0] - 0.8) < 1e-4);
+    CHECK(std::abs(r.best_x[1] - 0.3) < 1e-4);
+}
+
 TEST_CASE("the basin search leaves the local minima a polish stops in (Rastrigin as a minimax curve)",
           "[known-optimum]") {
     const RastriginCurve p(2);
