@@ -205,7 +205,9 @@ void one_run(EvaluationRecorder& rec, const Bounds& b, const CmaesOptions& o, Ei
         B = eig.eigenvectors();
         D = eig.eigenvalues().cwiseSqrt();
         // Termination of this run (the next restart follows).
-        if (sigma * D.maxCoeff() < o.tol_x || D.maxCoeff() > 1e7 * D.minCoeff()) return;
+        if (D.maxCoeff() > 1e7 * D.minCoeff()) return;
+        if (!o.stop_on_convergence) continue;
+        if (sigma * D.maxCoeff() < o.tol_x) return;
         if (since_improvement >= stall) return;
         if (gen_best.size() >= stall) {
             const auto first = gen_best.end() - static_cast<std::ptrdiff_t>(stall);

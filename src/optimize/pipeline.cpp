@@ -186,10 +186,7 @@ PipelineResult run_pipeline(EvaluationRecorder& rec, const PipelineOptions& o, c
         c.seed = o.seed;
         c.threads = o.threads;
         c.max_evaluations = cmaes_budget;
-        if (!o.cmaes_restarts) {  // one run on the whole phase: no stop by step, spread or stall, so no restart
-            c.tol_x = 1e-300, c.tol_fun = 0.0;
-            c.stall_generations = std::size_t{1} << 40;
-        }
+        c.stop_on_convergence = o.cmaes_restarts;  // false: one run on the whole phase (no restart)
         if (o.surrogate == SurrogateMode::off) c.prescreen_factor = 1;
         const std::size_t lambda =
             c.lambda ? c.lambda : 4 + static_cast<std::size_t>(std::floor(3.0 * std::log(double(problem.dimension()))));

@@ -33,9 +33,12 @@ struct CmaesOptions {
     double tol_fun = 1e-9;                    ///< ... or its generation-best values span < tol_fun (relative)
     std::size_t stall_generations = 0;        ///< ... or its best has not improved for this many generations;
                                               ///< 0 = 10 + ceil(30 d / lambda) (Hansen's TolStagnation-like)
-    std::size_t prescreen_factor = 1;         ///< > 1: draw this many x lambda offspring, evaluate the lambda
-                                              ///< best by a Kriging model of the run's latest points; 1 = off
-    std::size_t prescreen_points = 120;       ///< training points of that model (the latest exact ones)
+    /// false: a run ends only with the budget or an ill-conditioned covariance (no tol_x, tol_fun or stall
+    /// stop), so a call is one run unless its covariance breaks down
+    bool stop_on_convergence = true;
+    std::size_t prescreen_factor = 1;    ///< > 1: draw this many x lambda offspring, evaluate the lambda
+                                         ///< best by a Kriging model of the run's latest points; 1 = off
+    std::size_t prescreen_points = 120;  ///< training points of that model (the latest exact ones)
     /// If set (and prescreen_factor > 1): asked once per call, before its first pre-selected generation (after
     /// the exact evaluations of the first generations, which pre-selection does not change); false: no
     /// pre-selection in this call. The pipeline's measured rule (surrogate_rule.hpp).

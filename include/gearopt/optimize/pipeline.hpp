@@ -46,9 +46,9 @@ struct PipelineOptions {
     /// of the budget, whichever is smaller (a good first basin quickly, which a short run then works around).
     double cmaes_fraction = -1.0;
     std::size_t cmaes_evaluations = 400;  ///< the automatic CMA-ES phase's evaluations
-    bool cmaes_restarts = true;           ///< false: the CMA-ES phase is one run to its end (no stop, no IPOP restart)
-    double final_fraction = 0.02;         ///< share kept for the fine polish of the best design, [0, 0.5]
-    std::size_t final_evaluations = 300;  ///< ... and at most this many exact evaluations for it
+    bool cmaes_restarts = true;  ///< false: the CMA-ES phase is one run to its end (CmaesOptions::stop_on_convergence)
+    double final_fraction = 0.02;               ///< share kept for the fine polish of the best design, [0, 0.5]
+    std::size_t final_evaluations = 300;        ///< ... and at most this many exact evaluations for it
     PolishKind polish = PolishKind::automatic;  ///< the basin search's and the final polish; none: no polish
     BasinSearchOptions basins;                  ///< the global phase (its limits, seed and threads are set from these)
     /// The CMA-ES phase (max_evaluations, seed and threads set here); population 20 (not CMA-ES's own
